@@ -1,0 +1,181 @@
+"""Lane-keeping MPC that computes the optimal column torque ``T_ref``.
+
+Supplementary Note 2 of the paper, made to track curves (see
+``docs/deviations.md``):
+
+* the prediction model is the path-frame error form of eq. 2
+  (:func:`takeover.vehicle.model.error_model`) with the road curvature as a
+  previewed disturbance;
+* outputs are penalised against the steady-state cornering values of the
+  previewed curvature, and torque against its steady-state feed-forward;
+* the first prediction step equals the 20 ms control period, the rest are
+  ``step_s`` long (N = 10 steps of 20 ms see only 0.2 s ahead);
+* it is discretised exactly (ZOH); Euler at 0.1 s is unstable for the column.
+
+The QP is condensed once; each step only the linear term and the bounds change.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from pydantic import BaseModel, ConfigDict, Field
+
+from takeover.control.qp import DenseQP
+from takeover.vehicle.model import discretize_euler, discretize_zoh, error_model
+from takeover.vehicle.params import VehicleParams
+from takeover.vehicle.steady_state import steady_state
+
+__all__ = ["LaneMPCParams", "LaneMPCResult", "LaneKeepingMPC"]
+
+
+class LaneMPCParams(BaseModel):
+    """Settings of the lane-keeping MPC (Supplementary Table 4 where given)."""
+
+    model_config = ConfigDict(extra="forbid", frozen=True)
+    horizon: int = Field(10, ge=2, le=60, description="prediction horizon N [steps]")
+    step_s: float = Field(0.2, gt=0, le=0.5, description="prediction step after the first [s]")
+    control_period_s: float = Field(0.02, gt=0, le=0.1, description="control period; first prediction step [s]")
+    w_lateral: float = Field(2.5e3, ge=0, description="W1 weight on lateral error [1/m^2]")
+    w_heading: float = Field(7.0e3, ge=0, description="W1 weight on heading error [1/rad^2]")
+    q_torque: float = Field(40.0, gt=0, description="Q1 weight on torque deviation from feed-forward [1/(N m)^2] (paper: 400 on absolute torque)")
+    torque_max_Nm: float = Field(10.0, gt=0, le=50, description="|T_ref| bound [N m]")
+    rate_max_Nm_s: float = Field(10.0, gt=0, le=500, description="|dT_ref/dt| bound [N m/s]")
+    discretization: str = Field("zoh", pattern="^(zoh|euler)$", description="'zoh' (exact) or 'euler'")
+
+
+@dataclass
+class LaneMPCResult:
+    """One MPC step."""
+
+    torque_Nm: float
+    plan: np.ndarray
+    exitflag: int
+    fallback: bool
+    feedforward_Nm: float
+
+
+class LaneKeepingMPC:
+    """Condensed lane-keeping MPC solved by daqp with vector-only updates.
+
+    Lifecycle: construct (``setup`` happens here), then ``make_step`` once per
+    control period; ``reset`` before a new run.
+    """
+
+    def __init__(self, params: LaneMPCParams, vehicle: VehicleParams, speed_m_s: float):
+        self.params, self.vehicle, self.speed = params, vehicle, float(speed_m_s)
+        N, dt, h = params.horizon, params.control_period_s, params.step_s
+        #: step durations [s] and preview times at which curvature is needed
+        self.steps_s = np.array([dt] + [h] * (N - 1))
+        self.preview_times_s = np.concatenate([[0.0], np.cumsum(self.steps_s)])
+        self._build()
+        self.reset()
+
+    # ---------------------------------------------------------------- setup
+    def _build(self) -> None:
+        p, N = self.params, self.params.horizon
+        A, B, E = error_model(self.vehicle, self.speed)
+        disc = discretize_zoh if p.discretization == "zoh" else discretize_euler
+        BE = np.hstack([B, E])
+        mats = [disc(A, BE, float(h)) for h in self.steps_s]
+        n = A.shape[0]
+        C = np.zeros((2, n))
+        C[0, 0], C[1, 2] = 1.0, 1.0
+        # steady state per unit curvature: reference outputs and feed-forward torque
+        ss = steady_state(self.vehicle, self.speed, 1.0)
+        self.ff_gain = ss.torque_Nm                 # N m per (1/m)
+        self.xi_ss_gain = np.array([0.0, ss.vy_m_s, ss.heading_error_rad, ss.yaw_rate_rad_s, ss.sw_angle_rad, 0.0])
+        r_gain = C @ self.xi_ss_gain
+        # xi_i = Psi_i xi0 + Theta_i U + Lam_i K  (K = kappa_0..kappa_N)
+        Psi = np.zeros((N, n, n))
+        Theta = np.zeros((N, n, N))
+        Lam = np.zeros((N, n, N + 1))
+        Pc, Tc, Lc = np.eye(n), np.zeros((n, N)), np.zeros((n, N + 1))
+        for i, (Ad, Bd) in enumerate(mats):
+            Pc = Ad @ Pc
+            Tc = Ad @ Tc
+            Tc[:, i] += Bd[:, 0]
+            Lc = Ad @ Lc
+            Lc[:, i] += Bd[:, 1]
+            Psi[i], Theta[i], Lam[i] = Pc, Tc, Lc
+        W = np.diag([p.w_lateral, p.w_heading])
+        Wb = np.kron(np.eye(N), W)
+        Cb = np.kron(np.eye(N), C)
+        Psi_s = Psi.reshape(N * n, n)
+        Theta_s = Theta.reshape(N * n, N)
+        Lam_s = Lam.reshape(N * n, N + 1)
+        R = np.zeros((2 * N, N + 1))  # reference outputs from kappa_1..kappa_N
+        for i in range(N):
+            R[2 * i:2 * i + 2, i + 1] = r_gain
+        S = np.zeros((N, N + 1))      # feed-forward torques from kappa_0..kappa_{N-1}
+        S[np.arange(N), np.arange(N)] = self.ff_gain
+        CT = Cb @ Theta_s
+        Q = p.q_torque * np.eye(N)
+        self.H = 2.0 * (CT.T @ Wb @ CT + Q)
+        self.Fx = 2.0 * CT.T @ Wb @ (Cb @ Psi_s)
+        self.Fk = 2.0 * (CT.T @ Wb @ (Cb @ Lam_s - R) - Q @ S)
+        D = np.zeros((N - 1, N))
+        D[np.arange(N - 1), np.arange(1, N)] = 1.0
+        D[np.arange(N - 1), np.arange(N - 1)] = -1.0
+        self.D = D
+        self._rate_rows = p.rate_max_Nm_s * self.steps_s[1:]
+        self._first_rate = p.rate_max_Nm_s * self.steps_s[0]
+        self.qp = DenseQP(self.H, D)
+        self._lb = np.full(N, -p.torque_max_Nm)
+        self._ub = np.full(N, p.torque_max_Nm)
+        self._f = np.zeros(N)
+        # prediction matrices kept for tests and diagnostics
+        self.Psi, self.Theta, self.Lam, self.C = Psi, Theta, Lam, C
+
+    def reset(self) -> None:
+        """Forget the previous input and plan."""
+        self.prev_torque = 0.0
+        self.plan = np.zeros(self.params.horizon)
+        self.qp.reset()
+
+    # ---------------------------------------------------------------- step
+    def qp_vectors(self, xi: np.ndarray, kappa: np.ndarray, prev_torque: float):
+        """Linear term and bounds of the QP at this step (for tests/benchmarks)."""
+        p = self.params
+        u_prev = min(max(prev_torque, -p.torque_max_Nm), p.torque_max_Nm)  # clamp: never infeasible
+        f = self.Fx @ xi + self.Fk @ kappa
+        lb, ub = self._lb.copy(), self._ub.copy()
+        lb[0] = max(-p.torque_max_Nm, u_prev - self._first_rate)
+        ub[0] = min(p.torque_max_Nm, u_prev + self._first_rate)
+        return f, lb, ub, -self._rate_rows, self._rate_rows
+
+    def preview(self, curvature) -> np.ndarray:
+        """Curvature at :attr:`preview_times_s` from a scalar or an array."""
+        k = np.asarray(curvature, dtype=float).ravel()
+        n = self.params.horizon + 1
+        if k.size == 1:
+            return np.full(n, float(k[0]))
+        if k.size >= n:
+            return k[:n]
+        return np.concatenate([k, np.full(n - k.size, k[-1])])
+
+    def make_step(self, xi: np.ndarray, curvature) -> LaneMPCResult:
+        """Solve for ``T_ref`` from the path-frame state and curvature preview.
+
+        ``xi = [e_y, vy, e_psi, r, theta, theta_dot]``. Never raises on solver
+        failure: falls back to the previous plan shifted, then clipped.
+        """
+        kappa = self.preview(curvature)
+        f, lb, ub, blo, bup = self.qp_vectors(xi, kappa, self.prev_torque)
+        ok = np.all(np.isfinite(f))
+        flag = -99
+        if ok:
+            x, flag = self.qp.solve(f, lb, ub, blo, bup)
+            ok = flag >= 1 and bool(np.all(np.isfinite(x)))
+        if ok:
+            plan = x
+        else:  # shifted previous plan, clipped into this step's bounds
+            plan = np.concatenate([self.plan[1:], self.plan[-1:]])
+            plan[0] = min(max(plan[0], lb[0]), ub[0])
+            plan = np.clip(plan, -self.params.torque_max_Nm, self.params.torque_max_Nm)
+            self.qp.reset()
+        u = float(min(max(plan[0], lb[0]), ub[0]))
+        self.plan = plan
+        self.prev_torque = u
+        return LaneMPCResult(u, plan, int(flag), not ok, float(self.ff_gain * kappa[0]))

@@ -1,0 +1,197 @@
+"""Scenarios: road, reference path, lanes and event times, loaded from TOML.
+
+A scenario is data (``ScenarioConfig``, TOML) plus a small class that turns it
+into geometry. All scenarios share the template of :class:`Scenario`.
+"""
+
+from __future__ import annotations
+
+from functools import cached_property
+from typing import Literal
+
+import numpy as np
+from pydantic import BaseModel, ConfigDict, Field, model_validator
+
+from takeover.road.path import ReferencePath, Segment, build_centerline
+
+__all__ = [
+    "SegmentConfig",
+    "LaneChangeConfig",
+    "ScenarioConfig",
+    "Scenario",
+    "CurveScenario",
+    "LaneChangeScenario",
+    "StraightScenario",
+    "scenario_from_config",
+    "min_jerk_offset",
+]
+
+
+class SegmentConfig(BaseModel):
+    """One road piece; curvature ramps linearly from start to end (clothoid)."""
+
+    model_config = ConfigDict(extra="forbid")
+    length_m: float = Field(gt=0, description="length [m]")
+    curvature_start_1_m: float = Field(0.0, ge=-0.2, le=0.2, description="curvature at start [1/m], left positive")
+    curvature_end_1_m: float | None = Field(None, ge=-0.2, le=0.2, description="curvature at end [1/m]; default = start")
+
+
+class LaneChangeConfig(BaseModel):
+    """Automation's commanded lane change (Task B)."""
+
+    model_config = ConfigDict(extra="forbid")
+    signal_position_m: float = Field(ge=0, description="station of the turn signal [m]")
+    target_lane: int = Field(ge=0, description="lane index to change to (0 = rightmost)")
+    duration_s: float = Field(5.0, gt=0.5, le=20, description="planned lane-change duration [s]")
+    tor_delay_s: float = Field(0.5, ge=0, le=10, description="TOR time after the signal [s]")
+
+
+class ScenarioConfig(BaseModel):
+    """Scenario description. Station 0 is the vehicle's start."""
+
+    model_config = ConfigDict(extra="forbid")
+    name: str
+    kind: Literal["curve", "lane_change", "straight"]
+    description: str = ""
+    speed_m_s: float = Field(10.0, gt=1.0, le=40.0, description="constant cruise speed [m/s]")
+    duration_s: float = Field(30.0, gt=0, le=600, description="simulated time [s]")
+    lane_width_m: float = Field(3.5, gt=2.0, le=5.0, description="lane width [m]")
+    n_lanes: int = Field(3, ge=1, le=6, description="number of lanes")
+    start_lane: int = Field(1, ge=0, description="lane index at start (0 = rightmost)")
+    tor_position_m: float | None = Field(None, ge=0, description="station where the TOR fires [m]")
+    segments: list[SegmentConfig] = Field(min_length=1)
+    lane_change: LaneChangeConfig | None = None
+
+    @model_validator(mode="after")
+    def _check(self) -> "ScenarioConfig":
+        if self.start_lane >= self.n_lanes:
+            raise ValueError(f"start_lane must be < n_lanes ({self.n_lanes})")
+        if self.kind == "lane_change":
+            if self.lane_change is None:
+                raise ValueError("lane_change: required for kind 'lane_change'")
+            if self.lane_change.target_lane >= self.n_lanes:
+                raise ValueError(f"lane_change.target_lane must be < n_lanes ({self.n_lanes})")
+        elif self.tor_position_m is None:
+            raise ValueError("tor_position_m: required for kind 'curve' and 'straight'")
+        length = sum(s.length_m for s in self.segments)
+        need = self.speed_m_s * self.duration_s + 20.0
+        if length < need:
+            raise ValueError(f"segments: total length {length:.0f} m is shorter than speed*duration+20 = {need:.0f} m")
+        return self
+
+
+def min_jerk_offset(s: np.ndarray, s0: float, length: float, amplitude: float) -> np.ndarray:
+    """Minimum-jerk lateral offset from 0 to ``amplitude`` over ``[s0, s0+length]``."""
+    tau = np.clip((s - s0) / length, 0.0, 1.0)
+    return amplitude * (10 * tau**3 - 15 * tau**4 + 6 * tau**5)
+
+
+class Scenario:
+    """Common template: road centre line, reference path, lanes, events.
+
+    Lateral offsets are measured from the start lane's centre line, left
+    positive. Subclasses override :meth:`_offset` and :meth:`_events`.
+    """
+
+    def __init__(self, config: ScenarioConfig):
+        self.config = config
+        segs = [
+            Segment(c.length_m, c.curvature_start_1_m,
+                    c.curvature_start_1_m if c.curvature_end_1_m is None else c.curvature_end_1_m)
+            for c in config.segments
+        ]
+        self._s, self._kappa = build_centerline(segs)
+
+    # -- template -------------------------------------------------------
+    def _offset(self, s: np.ndarray) -> np.ndarray:
+        return np.zeros_like(s)
+
+    def _events(self) -> dict[str, float]:
+        return {"tor_time_s": self.config.tor_position_m / self.config.speed_m_s}
+
+    # -- public ---------------------------------------------------------
+    @property
+    def name(self) -> str:
+        return self.config.name
+
+    @property
+    def speed_m_s(self) -> float:
+        return self.config.speed_m_s
+
+    @property
+    def duration_s(self) -> float:
+        return self.config.duration_s
+
+    @cached_property
+    def road(self) -> ReferencePath:
+        """Start-lane centre line (no lane change)."""
+        return ReferencePath(self._s, self._kappa)
+
+    @cached_property
+    def path(self) -> ReferencePath:
+        """The automation's reference path."""
+        return ReferencePath(self._s, self._kappa, self._offset(self._s))
+
+    @cached_property
+    def events(self) -> dict[str, float]:
+        """Event times [s]: always ``tor_time_s``; lane changes add ``signal_time_s``."""
+        return self._events()
+
+    @property
+    def tor_time_s(self) -> float:
+        return self.events["tor_time_s"]
+
+    def lane_bounds(self) -> tuple[float, float]:
+        """Right and left road edge as offsets from the start-lane centre [m]."""
+        w, c = self.config.lane_width_m, self.config.start_lane
+        return (-(c + 0.5) * w, (self.config.n_lanes - c - 0.5) * w)
+
+    def target_lane_offset(self, t: float) -> float:
+        """Offset of the lane the vehicle should be in at time ``t`` [m]."""
+        return 0.0
+
+    def summary(self) -> dict:
+        """Small description for logs and metrics files."""
+        return {"name": self.name, "kind": self.config.kind, **self.events}
+
+
+class CurveScenario(Scenario):
+    """Task A: straight entry, then a constant-radius curve; TOR at a station."""
+
+
+class StraightScenario(Scenario):
+    """A straight road with the TOR on the straight (T_ref ~ 0)."""
+
+
+class LaneChangeScenario(Scenario):
+    """Task B: a turn signal commands a lane change; TOR a set delay later."""
+
+    @property
+    def _lc(self) -> LaneChangeConfig:
+        assert self.config.lane_change is not None
+        return self.config.lane_change
+
+    @property
+    def lane_change_amplitude_m(self) -> float:
+        return (self._lc.target_lane - self.config.start_lane) * self.config.lane_width_m
+
+    def _offset(self, s: np.ndarray) -> np.ndarray:
+        lc = self._lc
+        return min_jerk_offset(s, lc.signal_position_m, lc.duration_s * self.config.speed_m_s,
+                               self.lane_change_amplitude_m)
+
+    def _events(self) -> dict[str, float]:
+        t_sig = self._lc.signal_position_m / self.config.speed_m_s
+        return {"signal_time_s": t_sig, "tor_time_s": t_sig + self._lc.tor_delay_s,
+                "lane_change_end_s": t_sig + self._lc.duration_s}
+
+    def target_lane_offset(self, t: float) -> float:
+        return self.lane_change_amplitude_m if t >= self.events["signal_time_s"] else 0.0
+
+
+_KINDS = {"curve": CurveScenario, "lane_change": LaneChangeScenario, "straight": StraightScenario}
+
+
+def scenario_from_config(config: ScenarioConfig) -> Scenario:
+    """Build the scenario class that matches ``config.kind``."""
+    return _KINDS[config.kind](config)

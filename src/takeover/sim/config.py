@@ -1,0 +1,46 @@
+"""Configuration of one simulated run (TOML ``--config``)."""
+
+from __future__ import annotations
+
+from pydantic import BaseModel, ConfigDict, Field, model_validator
+
+from takeover.control.config import ControllerConfig
+from takeover.vehicle.params import VehicleParams
+
+__all__ = ["SensorParams", "ScenarioOverrides", "SimConfig"]
+
+
+class SensorParams(BaseModel):
+    """Sensor errors of the simulated vehicle."""
+
+    model_config = ConfigDict(extra="forbid", frozen=True)
+    torque_noise_frac: float = Field(0.03, ge=0, le=0.5, description="torque-sensor noise SD as a fraction of |T_H| (paper: 3 %)")
+    torque_noise_floor_Nm: float = Field(0.01, ge=0, le=1, description="torque-sensor noise SD floor [N m]")
+
+
+class ScenarioOverrides(BaseModel):
+    """Fields of the chosen scenario to override."""
+
+    model_config = ConfigDict(extra="forbid", frozen=True)
+    tor_position_m: float | None = Field(None, ge=0, description="TOR station [m] (tasks A, straight)")
+    duration_s: float | None = Field(None, gt=0, le=600, description="simulated time [s]")
+    speed_m_s: float | None = Field(None, gt=1, le=40, description="cruise speed [m/s]")
+
+
+class SimConfig(BaseModel):
+    """A simulation: plant, controller, sensors, scenario overrides.
+
+    ``controller.vehicle`` defaults to ``vehicle`` (a perfect model) unless set.
+    """
+
+    model_config = ConfigDict(extra="forbid", frozen=True)
+    vehicle: VehicleParams = Field(default_factory=VehicleParams)
+    controller: ControllerConfig = Field(default_factory=ControllerConfig)
+    sensors: SensorParams = Field(default_factory=SensorParams)
+    scenario: ScenarioOverrides = Field(default_factory=ScenarioOverrides)
+
+    @model_validator(mode="after")
+    def _controller_vehicle(self) -> "SimConfig":
+        if "vehicle" not in self.controller.model_fields_set and "vehicle" in self.model_fields_set:
+            object.__setattr__(self, "controller", self.controller.model_copy(update={"vehicle": self.vehicle}))
+        return self

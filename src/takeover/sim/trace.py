@@ -1,0 +1,77 @@
+"""Per-step simulation record with fixed column names."""
+
+from __future__ import annotations
+
+import json
+import os
+from pathlib import Path
+
+import numpy as np
+
+__all__ = ["TRACE_COLUMNS", "Trace"]
+
+#: Required trace columns, in order. Strategies that do not use a column fill
+#: it with a neutral value (0, or -1 for ``ability``).
+TRACE_COLUMNS = (
+    "t_s", "tor_active", "x_m", "y_m", "psi_rad", "lateral_error_m", "heading_error_rad",
+    "sw_angle_rad", "sw_rate_rad_s", "yaw_rate_rad_s", "lateral_accel_m_s2",
+    "torque_driver_Nm", "torque_haptic_Nm", "torque_automation_Nm", "torque_ref_Nm",
+    "alpha", "alpha_ref", "phase", "ability", "attention_high", "hands_on",
+    "stiffness_est_Nm_rad", "takeover_complete",
+)
+#: Extra columns for analysis.
+EXTRA_COLUMNS = (
+    "station_m", "curvature_1_m", "lane_offset_m", "target_lane_offset_m",
+    "torque_driver_meas_Nm", "fault",
+)
+_BOOL = {"tor_active", "attention_high", "hands_on", "takeover_complete", "fault"}
+_INT = {"phase", "ability"}
+
+
+class Trace:
+    """Column arrays preallocated for ``n`` steps, plus metadata."""
+
+    def __init__(self, n: int, meta: dict | None = None):
+        self.n = n
+        self.meta = dict(meta or {})
+        self.columns: dict[str, np.ndarray] = {}
+        for c in TRACE_COLUMNS + EXTRA_COLUMNS:
+            dtype = bool if c in _BOOL else np.int8 if c in _INT else float
+            self.columns[c] = np.zeros(n, dtype=dtype)
+        self.columns["ability"][:] = -1
+
+    def __getitem__(self, name: str) -> np.ndarray:
+        return self.columns[name]
+
+    def __len__(self) -> int:
+        return self.n
+
+    def to_frame(self):
+        """A pandas DataFrame (imported lazily: keep pandas out of the hot loop)."""
+        import pandas as pd
+
+        return pd.DataFrame(self.columns)
+
+    def to_parquet(self, path: str | os.PathLike) -> None:
+        """Write atomically (temporary file, then rename), metadata in the schema."""
+        import pyarrow as pa
+        import pyarrow.parquet as pq
+
+        path = Path(path)
+        table = pa.table(self.columns)
+        table = table.replace_schema_metadata({b"takeover": json.dumps(self.meta, default=str).encode()})
+        tmp = path.with_name(path.name + ".tmp")
+        pq.write_table(table, tmp)
+        os.replace(tmp, path)
+
+    @classmethod
+    def from_parquet(cls, path: str | os.PathLike) -> "Trace":
+        """Read a trace written by :meth:`to_parquet`."""
+        import pyarrow.parquet as pq
+
+        table = pq.read_table(path)
+        meta_raw = (table.schema.metadata or {}).get(b"takeover", b"{}")
+        tr = cls(table.num_rows, json.loads(meta_raw))
+        for name in table.column_names:
+            tr.columns[name] = table.column(name).to_numpy()
+        return tr
