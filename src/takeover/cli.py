@@ -43,6 +43,45 @@ def simulate(
     typer.echo(summary)
 
 
+@app.command()
+def study(
+    out: Path = typer.Option(..., help="output directory (re-run to resume)"),
+    participants: Optional[int] = typer.Option(None, help="number of participants (>= 2)"),
+    tasks: Optional[str] = typer.Option(None, help="comma list: A,B,straight or scenario .toml files"),
+    strategies: Optional[str] = typer.Option(None, help="comma list of strategies; the first is the reference"),
+    seed: Optional[int] = typer.Option(None, help="study seed"),
+    config: Optional[Path] = typer.Option(None, help="study config TOML"),
+    jobs: Optional[int] = typer.Option(None, help="parallel workers (default: cores)"),
+    executor: str = typer.Option("local", help="local or dask"),
+    scheduler: Optional[str] = typer.Option(None, help="dask scheduler address (default: a LocalCluster)"),
+    quiet: bool = typer.Option(False, "--quiet", help="no progress bar"),
+) -> None:
+    """Run every participant x task x strategy trial; write metrics, stats, figures, report."""
+    from takeover.study.config import load_study_config
+    from takeover.study.runner import run_study
+
+    cfg = load_study_config(config, participants=participants, tasks=tasks, strategies=strategies, seed=seed)
+    res = run_study(cfg, out, jobs=jobs, executor=executor, scheduler=scheduler, quiet=quiet)
+    if not quiet:
+        typer.echo(f"{res.ran} trials run, {res.reused} reused; report: {res.out / 'report.html'}")
+
+
+@app.command()
+def reproduce(
+    out: Path = typer.Option(Path("results"), help="output directory (re-run to resume)"),
+    jobs: Optional[int] = typer.Option(None, help="parallel workers (default: cores)"),
+    quiet: bool = typer.Option(False, "--quiet", help="no progress bar"),
+) -> None:
+    """The paper's protocol: 26 participants, tasks A and B, baseline and proposed."""
+    from takeover.study.config import StudyConfig
+    from takeover.study.runner import run_study
+    from takeover.study.summary import print_summary
+
+    cfg = StudyConfig()
+    res = run_study(cfg, out, jobs=jobs, quiet=quiet)
+    print_summary(res.metrics, res.stats, res.counts, list(cfg.strategies), str(res.out))
+
+
 def main(argv: list[str] | None = None) -> int:
     """Entry point: one-line errors with exit code 2, never a traceback."""
     try:
@@ -63,6 +102,10 @@ def main(argv: list[str] | None = None) -> int:
     except KeyboardInterrupt:
         typer.echo("error: interrupted", err=True)
         return 130
+    except OSError as e:  # e.g. disk full while writing outputs (writes are atomic)
+        where = f"{e.filename}: " if e.filename else ""
+        typer.echo(f"error: {where}{e.strerror or e}", err=True)
+        return 2
     return rc if isinstance(rc, int) else 0
 
 

@@ -17,6 +17,7 @@ The QP is condensed once; each step only the linear term and the bounds change.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -125,6 +126,9 @@ class LaneKeepingMPC:
         self._lb = np.full(N, -p.torque_max_Nm)
         self._ub = np.full(N, p.torque_max_Nm)
         self._f = np.zeros(N)
+        self._F = np.hstack([self.Fx, self.Fk])       # f = F [xi; kappa]
+        self._z = np.zeros(self._F.shape[1])
+        self._blo = -self._rate_rows
         # prediction matrices kept for tests and diagnostics
         self.Psi, self.Theta, self.Lam, self.C = Psi, Theta, Lam, C
 
@@ -147,8 +151,10 @@ class LaneKeepingMPC:
 
     def preview(self, curvature) -> np.ndarray:
         """Curvature at :attr:`preview_times_s` from a scalar or an array."""
-        k = np.asarray(curvature, dtype=float).ravel()
         n = self.params.horizon + 1
+        if type(curvature) is np.ndarray and curvature.shape == (n,):
+            return curvature
+        k = np.asarray(curvature, dtype=float).ravel()
         if k.size == 1:
             return np.full(n, float(k[0]))
         if k.size >= n:
@@ -160,22 +166,32 @@ class LaneKeepingMPC:
 
         ``xi = [e_y, vy, e_psi, r, theta, theta_dot]``. Never raises on solver
         failure: falls back to the previous plan shifted, then clipped.
+        Hot path: no allocation beyond the solver's result.
         """
+        p = self.params
         kappa = self.preview(curvature)
-        f, lb, ub, blo, bup = self.qp_vectors(xi, kappa, self.prev_torque)
-        ok = np.all(np.isfinite(f))
+        z, f, lb, ub = self._z, self._f, self._lb, self._ub
+        z[:6] = xi
+        z[6:] = kappa
+        np.dot(self._F, z, out=f)
+        tmax = p.torque_max_Nm
+        u_prev = min(max(self.prev_torque, -tmax), tmax)  # clamp: never infeasible
+        lo0 = max(-tmax, u_prev - self._first_rate)
+        hi0 = min(tmax, u_prev + self._first_rate)
+        lb[0], ub[0] = lo0, hi0
         flag = -99
+        ok = math.isfinite(f.dot(f))
         if ok:
-            x, flag = self.qp.solve(f, lb, ub, blo, bup)
-            ok = flag >= 1 and bool(np.all(np.isfinite(x)))
+            x, flag = self.qp.solve(f, lb, ub, self._blo, self._rate_rows)
+            ok = flag >= 1 and math.isfinite(x.dot(x))
         if ok:
             plan = x
         else:  # shifted previous plan, clipped into this step's bounds
             plan = np.concatenate([self.plan[1:], self.plan[-1:]])
-            plan[0] = min(max(plan[0], lb[0]), ub[0])
-            plan = np.clip(plan, -self.params.torque_max_Nm, self.params.torque_max_Nm)
+            plan[0] = min(max(plan[0], lo0), hi0)
+            plan = np.clip(plan, -tmax, tmax)
             self.qp.reset()
-        u = float(min(max(plan[0], lb[0]), ub[0]))
+        u = min(max(float(plan[0]), lo0), hi0)
         self.plan = plan
         self.prev_torque = u
-        return LaneMPCResult(u, plan, int(flag), not ok, float(self.ff_gain * kappa[0]))
+        return LaneMPCResult(u, plan, flag, not ok, self.ff_gain * float(kappa[0]))

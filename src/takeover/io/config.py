@@ -18,14 +18,18 @@ M = TypeVar("M", bound=BaseModel)
 def validation_message(err: ValidationError, where: str) -> str:
     """First validation error as ``where: field 'a.b': message (got X)``."""
     e = err.errors()[0]
-    loc = ".".join(str(x) for x in e["loc"]) or "(root)"
+    loc = ".".join(str(x) for x in e["loc"])
     msg = e["msg"]
     if e["type"] == "extra_forbidden":
         msg = "unknown field"
+    more = f" [+{len(err.errors()) - 1} more]" if len(err.errors()) > 1 else ""
+    if e["type"] == "value_error":
+        msg = msg.removeprefix("Value error, ")
+        if not loc:  # model-level check: its message names the field itself
+            return f"{where}: {msg}{more}"
     got = e.get("input")
     got_s = "" if isinstance(got, dict) or e["type"] == "missing" else f" (got {got!r})"
-    more = f" [+{len(err.errors()) - 1} more]" if len(err.errors()) > 1 else ""
-    return f"{where}: field '{loc}': {msg}{got_s}{more}"
+    return f"{where}: field '{loc or '(root)'}': {msg}{got_s}{more}"
 
 
 def read_toml(path: str | Path) -> dict:

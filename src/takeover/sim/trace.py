@@ -22,7 +22,7 @@ TRACE_COLUMNS = (
 #: Extra columns for analysis.
 EXTRA_COLUMNS = (
     "station_m", "curvature_1_m", "lane_offset_m", "target_lane_offset_m",
-    "torque_driver_meas_Nm", "fault",
+    "torque_driver_meas_Nm", "fault", "lateral_velocity_m_s",
 )
 _BOOL = {"tor_active", "attention_high", "hands_on", "takeover_complete", "fault"}
 _INT = {"phase", "ability"}
@@ -60,9 +60,13 @@ class Trace:
         path = Path(path)
         table = pa.table(self.columns)
         table = table.replace_schema_metadata({b"takeover": json.dumps(self.meta, default=str).encode()})
-        tmp = path.with_name(path.name + ".tmp")
-        pq.write_table(table, tmp)
-        os.replace(tmp, path)
+        tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
+        try:
+            pq.write_table(table, tmp)
+            os.replace(tmp, path)
+        finally:
+            if tmp.exists():
+                tmp.unlink()
 
     @classmethod
     def from_parquet(cls, path: str | os.PathLike) -> "Trace":

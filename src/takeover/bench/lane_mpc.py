@@ -1,0 +1,82 @@
+"""Lane-keeping MPC solve time: daqp (as used) against warm osqp on the same QPs."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from takeover.bench.timing import Stopwatch
+from takeover.control.config import ControllerConfig
+from takeover.control.lane_mpc import LaneKeepingMPC
+from takeover.road.library import load_scenario
+from takeover.sim.simulator import simulate
+
+__all__ = ["closed_loop_sequence", "bench_lane_mpc"]
+
+
+def closed_loop_sequence(tasks=("A", "B")) -> tuple[np.ndarray, np.ndarray]:
+    """States and curvature previews of real closed-loop runs (automation)."""
+    xs, ks = [], []
+    for task in tasks:
+        sc = load_scenario(task)
+        tr = simulate(sc, "automation", seed=0)
+        c = tr.columns
+        xi = np.column_stack([c["lateral_error_m"], c["lateral_velocity_m_s"], c["heading_error_rad"],
+                              c["yaw_rate_rad_s"], c["sw_angle_rad"], c["sw_rate_rad_s"]])
+        mpc = LaneKeepingMPC(ControllerConfig().lane_mpc, ControllerConfig().vehicle, sc.speed_m_s)
+        st = c["station_m"][:, None] + sc.speed_m_s * mpc.preview_times_s[None, :]
+        xs.append(xi)
+        ks.append(sc.path.curvature_at(st))
+    return np.vstack(xs), np.vstack(ks)
+
+
+def bench_lane_mpc(n_solves: int = 100_000, with_osqp: bool = True) -> dict:
+    """Time ``n_solves`` warm solves cycling through a closed-loop sequence."""
+    cfg = ControllerConfig()
+    xi_seq, k_seq = closed_loop_sequence()
+    mpc = LaneKeepingMPC(cfg.lane_mpc, cfg.vehicle, cfg.nominal_speed_m_s)
+    m = len(xi_seq)
+    sw = Stopwatch(n_solves)
+    vectors = []
+    for i in range(n_solves):
+        j = i % m
+        if j == 0:
+            mpc.reset()
+        sw.start()
+        mpc.make_step(xi_seq[j], k_seq[j])
+        sw.stop()
+        if with_osqp and i < m:
+            vectors.append(mpc.qp_vectors(xi_seq[j], k_seq[j], mpc.plan[0]))
+    out = {"lane_mpc": sw.summary()}
+    if with_osqp:
+        out["osqp"] = _bench_osqp(mpc, xi_seq, k_seq, n_solves)
+        out["osqp_ratio"] = out["osqp"]["median_us"] / out["lane_mpc"]["median_us"]
+    return out
+
+
+def _bench_osqp(mpc: LaneKeepingMPC, xi_seq, k_seq, n_solves: int) -> dict:
+    import osqp
+    from scipy import sparse
+
+    N = mpc.params.horizon
+    P = sparse.csc_matrix(np.triu(mpc.H))
+    A = sparse.csc_matrix(np.vstack([np.eye(N), mpc.D]))
+    solver = osqp.OSQP()
+    prev = 0.0
+    f, lb, ub, blo, bup = mpc.qp_vectors(xi_seq[0], k_seq[0], prev)
+    solver.setup(P, f, A, np.concatenate([lb, blo]), np.concatenate([ub, bup]), verbose=False,
+                 warm_starting=True, eps_abs=1e-6, eps_rel=1e-6, polishing=False)
+    m = len(xi_seq)
+    sw = Stopwatch(n_solves)
+    for i in range(n_solves):
+        j = i % m
+        if j == 0:
+            prev = 0.0
+        f, lb, ub, blo, bup = mpc.qp_vectors(xi_seq[j], k_seq[j], prev)
+        lo, hi = np.concatenate([lb, blo]), np.concatenate([ub, bup])
+        sw.start()
+        solver.update(q=f, l=lo, u=hi)
+        res = solver.solve()
+        sw.stop()
+        x = res.x
+        prev = float(x[0]) if x is not None and np.isfinite(x[0]) else prev
+    return sw.summary()

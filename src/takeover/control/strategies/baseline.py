@@ -1,0 +1,77 @@
+"""The paper's baseline (Supplementary Fig. 2): fade-out of the autopilot torque.
+
+The automation drives until the driver *intervenes* at ``t1``; from then on
+``alpha_ref = 1`` and the automation torque falls linearly towards zero with a
+fixed slope (2.5 N m/s): ``T_A(t) = T_A(t1) - sign(T_A(t1)) 2.5 (t - t1)``,
+clamped at zero. No haptic torque.
+
+*Intervene*: with the hands on (debounced), either ``|T_H| >=
+intervene_torque_Nm`` for ``intervene_hold_s``, or the wheel angle has moved
+``intervene_angle_rad`` (2 deg, the criterion of the paper's ref. 13) from
+where it was when the hands came on. Letting go re-engages the automation and
+re-arms the detection.
+"""
+
+from __future__ import annotations
+
+from pydantic import BaseModel, ConfigDict, Field
+
+from takeover.control.strategies.base import Decision, StepContext, Strategy
+
+__all__ = ["BaselineParams", "BaselineStrategy"]
+
+
+class BaselineParams(BaseModel):
+    """Fade slope and the intervention criterion."""
+
+    model_config = ConfigDict(extra="forbid", frozen=True)
+    fade_rate_Nm_s: float = Field(2.5, gt=0, le=100, description="slope of the autopilot-torque fade after t1 [N m/s]")
+    intervene_torque_Nm: float = Field(0.5, gt=0, le=10, description="|T_H| at or above this counts as intervening [N m]")
+    intervene_hold_s: float = Field(0.1, ge=0, le=2, description="... when held this long [s]")
+    intervene_angle_rad: float = Field(0.0349, gt=0, le=1, description="or a wheel-angle change this large since hands-on [rad] (2 deg)")
+
+
+class BaselineStrategy(Strategy):
+    """Automation until ``t1``, then a fixed-slope fade of ``T_A``."""
+
+    name = "baseline"
+
+    def __init__(self, config=None):
+        self.params = config.baseline if config is not None else BaselineParams()
+        self._dt = config.control_period_s if config is not None else 0.02
+        self._hold_steps = max(int(round(self.params.intervene_hold_s / self._dt)), 1)
+        self.reset()
+
+    def reset(self) -> None:
+        self.intervened = False
+        self.fade_steps = 0           # periods since t1 (0 at t1)
+        self.torque_at_t1_Nm = 0.0
+        self._angle_at_hands = None
+        self._torque_steps = 0
+
+    def _intervenes(self, ctx: StepContext) -> bool:
+        p = self.params
+        if self._angle_at_hands is None:
+            self._angle_at_hands = ctx.sw_angle_rad
+        self._torque_steps = self._torque_steps + 1 if abs(ctx.torque_driver_Nm) >= p.intervene_torque_Nm else 0
+        return (self._torque_steps >= self._hold_steps
+                or abs(ctx.sw_angle_rad - self._angle_at_hands) >= p.intervene_angle_rad)
+
+    def step(self, ctx: StepContext, out: Decision) -> None:
+        if not ctx.hands_on:
+            self.reset()
+            self.automation(ctx, out)
+            return
+        if not self.intervened:
+            if not self._intervenes(ctx):
+                self.automation(ctx, out)
+                return
+            self.intervened, self.fade_steps = True, 0
+            self.torque_at_t1_Nm = ctx.torque_ref_Nm  # what the autopilot applies at t1
+        else:
+            self.fade_steps += 1
+        t0 = self.torque_at_t1_Nm
+        mag = max(abs(t0) - self.params.fade_rate_Nm_s * self.fade_steps * ctx.dt_s, 0.0)
+        out.alpha_ref, out.phase, out.torque_haptic_Nm = 1.0, 0, 0.0
+        out.torque_automation_Nm = mag if t0 >= 0 else -mag
+        out.split, out.rate_bounded = False, False

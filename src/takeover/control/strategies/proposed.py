@@ -1,0 +1,65 @@
+"""The paper's two-phase method: assessment-driven authority and haptic torque.
+
+* ``alpha_ref`` follows Supplementary eq. 3 from the TOR on;
+* once the hands are on (debounced): phase 1, predictive guidance (eq. 6),
+  while ``alpha < alpha_2``; phase 2, assistance (eq. 7), from ``alpha >=
+  alpha_2`` (with hysteresis, see :mod:`takeover.control.haptics`);
+* the automation torque is always eq. 3, ``T_A = T_ref - T_H - T_hpt``.
+
+Letting go (hands off) switches the haptics off and restarts phase 1 at the
+next hands-on; ``T_A`` keeps compensating, so the automation resumes.
+"""
+
+from __future__ import annotations
+
+from takeover.control.authority import alpha_ref_table
+from takeover.control.guidance_mpc import GuidanceMPC
+from takeover.control.haptics import PhaseSwitch, assistance_torque
+from takeover.control.strategies.base import Decision, StepContext, Strategy
+from takeover.control.types import Phase
+
+__all__ = ["ProposedStrategy"]
+
+
+class ProposedStrategy(Strategy):
+    """Two-phase predictive haptic takeover (Lv et al.)."""
+
+    name = "proposed"
+
+    def __init__(self, config):
+        dt = config.control_period_s
+        self.alpha3 = config.authority.alpha3
+        g = config.guidance
+        if config.haptics.probe_enabled:
+            # leave the probe's share of the haptic rate budget (the sum stays within the bound)
+            from takeover.control.config import probe_peak_rate_Nm_s
+
+            g = g.model_copy(update={"rate_max_Nm_s": g.rate_max_Nm_s - probe_peak_rate_Nm_s(config.probe, config.haptics.probe_fade_s)})
+        self.mpc = GuidanceMPC(g, dt)
+        self.phases = PhaseSwitch(config.haptics, dt)
+        self.reset()
+
+    def reset(self) -> None:
+        self.mpc.reset()
+        self.phases.reset()
+        self._engaged = False
+
+    def step(self, ctx: StepContext, out: Decision) -> None:
+        a_ref = alpha_ref_table(ctx.ability, ctx.share, self.alpha3)
+        out.alpha_ref, out.split = a_ref, True
+        if not ctx.hands_on:
+            if self._engaged:
+                self.reset()
+            out.phase, out.torque_haptic_Nm, out.rate_bounded = Phase.NONE, 0.0, False
+            return
+        self._engaged = True
+        alpha = min(a_ref, ctx.share)
+        phase = self.phases.update(alpha)
+        out.phase = phase
+        if phase == Phase.GUIDANCE:
+            out.torque_haptic_Nm = self.mpc.make_step(ctx.torque_driver_Nm, a_ref * ctx.torque_ref_Nm,
+                                                      ctx.prev_haptic_Nm)
+            out.rate_bounded = True
+        else:
+            out.torque_haptic_Nm = assistance_torque(a_ref, ctx.torque_ref_Nm, ctx.torque_driver_Nm)
+            out.rate_bounded = False

@@ -1,0 +1,234 @@
+"""Calibration of the population on the paper's baseline data only.
+
+A few population-level hyper-parameters are fitted so that simulated
+``baseline`` takeovers of the participants match the paper's per-participant
+baseline data (``takeover/data/baseline_participants.csv``):
+
+1. a small grid over the awareness recovery time and the over-correction
+   gain (they shape the post-takeover oscillation), then
+2. Nelder-Mead from a fixed start over the mean and SD of the hands-on
+   reaction time (they place and spread the takeover times).
+
+Participants and trial seeds are fixed (common random numbers), so the
+objective is deterministic. The ``proposed`` strategy is never simulated
+here: its measured results are held out and the simulation must predict them.
+"""
+
+from __future__ import annotations
+
+import math
+from concurrent.futures import ProcessPoolExecutor
+from dataclasses import dataclass, field
+from functools import lru_cache
+from importlib import resources
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+from pydantic import BaseModel, ConfigDict, Field, field_validator
+from scipy.optimize import minimize
+from scipy.stats import ks_2samp
+
+from takeover.driver.population import DEFAULT_SEED, participant_scores
+from takeover.driver.spec import PopulationSpec, draw_params
+from takeover.errors import ConfigError, InputFileError
+from takeover.sim.simulator import simulate
+
+__all__ = [
+    "CalibrationConfig", "CalibrationResult", "HYPER_PARAMETERS", "FORBIDDEN_STRATEGIES",
+    "apply_hyper", "read_baseline_csv", "trial_seed", "run_trials", "summarise", "objective_value",
+    "calibrate",
+]
+
+#: Strategies the calibration must never run.
+FORBIDDEN_STRATEGIES = frozenset({"proposed"})
+
+#: Fitted hyper-parameters, in the order of the search vector.
+HYPER_PARAMETERS = ("hands_on_mean_s", "hands_on_sd_s", "awareness_tau_mean_s", "overcorrection_mean")
+
+#: Baseline metrics compared with the paper (CSV column names = trial metric names).
+METRICS = ("takeover_time_s", "torque_mean_Nm", "torque_sd_Nm", "sw_angle_mean_deg", "sw_angle_sd_deg",
+           "yaw_rate_mean_deg_s", "yaw_rate_sd_deg_s")
+
+# objective weights on squared relative errors of across-participant statistics
+_W_TT_MEAN, _W_TT_SD, _W_SHAPE, _W_INCOMPLETE = 20.0, 2.0, 0.25, 1.0
+
+
+class CalibrationConfig(BaseModel):
+    """What the calibration simulates and how it searches."""
+
+    model_config = ConfigDict(extra="forbid", frozen=True)
+    n: int = Field(26, ge=1, le=500, description="participants (the paper had 26)")
+    seed: int = Field(DEFAULT_SEED, description="population seed")
+    tasks: tuple[str, ...] = Field(("A", "B"), min_length=1, description="tasks to fit")
+    strategy: str = Field("baseline", description="strategy the paper's data were taken with")
+    post_tor_s: float = Field(16.0, gt=2, le=60, description="simulated time after the TOR [s]")
+    awareness_grid_s: tuple[float, ...] = Field((1.0, 1.6, 2.4), min_length=1, description="grid of awareness_tau means [s]")
+    overcorrection_grid: tuple[float, ...] = Field((2.0, 3.0, 4.0), min_length=1, description="grid of over-correction means [-]")
+    start_hands_on_s: tuple[float, float] = Field((3.0, 0.5), description="Nelder-Mead start: hands-on mean, SD [s]")
+    max_evals: int = Field(30, ge=1, le=400, description="Nelder-Mead objective evaluations at most")
+    workers: int = Field(2, ge=1, le=8, description="worker processes (1 = in-process)")
+
+    @field_validator("strategy")
+    @classmethod
+    def _not_held_out(cls, v: str) -> str:
+        if v in FORBIDDEN_STRATEGIES:
+            raise ValueError(f"the calibration may not run {v!r} (its results are held out)")
+        return v
+
+
+@dataclass
+class CalibrationResult:
+    """Fitted spec plus what it reproduces."""
+
+    spec: PopulationSpec
+    hyper: dict[str, float]
+    objective: float
+    evaluations: int
+    summary: dict
+    trials: list[dict] = field(default_factory=list)
+    history: list[dict] = field(default_factory=list)
+
+
+def apply_hyper(spec: PopulationSpec, x) -> PopulationSpec:
+    """``spec`` with the hyper-parameters of :data:`HYPER_PARAMETERS` set from ``x``."""
+    h_mean, h_sd, aw, oc = (float(v) for v in x)
+    return spec.model_copy(update={
+        "hands_on_s": spec.hands_on_s.model_copy(update={"mean": max(h_mean, 0.5), "sd": max(h_sd, 0.0)}),
+        "awareness_tau_s": spec.awareness_tau_s.model_copy(
+            update={"mean": aw, "sd": aw * spec.awareness_tau_s.sd / spec.awareness_tau_s.mean}),
+        "overcorrection": spec.overcorrection.model_copy(
+            update={"mean": oc, "sd": (oc - 1.0) * spec.overcorrection.sd / max(spec.overcorrection.mean - 1.0, 1e-9)}),
+    })
+
+
+def read_baseline_csv(path: str | Path | None = None) -> pd.DataFrame:
+    """The paper's per-participant baseline data (default: the shipped copy)."""
+    src = path if path is not None else resources.files("takeover.data").joinpath("baseline_participants.csv")
+    try:
+        df = pd.read_csv(src)
+    except FileNotFoundError:
+        raise InputFileError(f"baseline data: file not found: {path}") from None
+    except (OSError, ValueError) as e:
+        raise InputFileError(f"{path}: not a readable CSV ({e})") from None
+    need = {"task", "participant", *METRICS}
+    if missing := sorted(need - set(df.columns)):
+        raise InputFileError(f"{path or 'baseline_participants.csv'}: missing columns {', '.join(missing)}")
+    return df
+
+
+def trial_seed(seed: int, participant: int, task: str) -> int:
+    """Simulation seed of one trial: fixed per participant and task (common random numbers)."""
+    return int(np.random.SeedSequence([int(seed), int(participant), *map(ord, task)]).generate_state(1)[0])
+
+
+@lru_cache(maxsize=8)
+def _scenario(task: str):
+    from takeover.road.library import load_scenario
+
+    return load_scenario(task)
+
+
+def _run_trial(job: tuple) -> dict:
+    spec_json, seed, i, task, strategy, post_tor_s = job
+    if strategy in FORBIDDEN_STRATEGIES:
+        raise ConfigError(f"strategy: the calibration may not run {strategy!r}")
+    from takeover.driver.human import HumanDriver
+    from takeover.metrics.trial import trial_metrics
+
+    spec = PopulationSpec.model_validate_json(spec_json)
+    params = draw_params(spec, i, participant_scores(seed, i))
+    sc = _scenario(task)
+    tr = simulate(sc, strategy, driver=HumanDriver(params), seed=trial_seed(seed, i, task),
+                  duration_s=min(sc.tor_time_s + post_tor_s, sc.duration_s))
+    m = trial_metrics(tr, sc)
+    return {"task": task, "participant": i, **{k: float(m[k]) for k in METRICS}}
+
+
+def run_trials(spec: PopulationSpec, cfg: CalibrationConfig, pool: ProcessPoolExecutor | None = None) -> list[dict]:
+    """Simulate every participant on every task under ``cfg.strategy``."""
+    if cfg.strategy in FORBIDDEN_STRATEGIES:
+        raise ConfigError(f"strategy: the calibration may not run {cfg.strategy!r}")
+    js = spec.model_dump_json()
+    jobs = [(js, cfg.seed, i, task, cfg.strategy, cfg.post_tor_s) for task in cfg.tasks for i in range(1, cfg.n + 1)]
+    if pool is None:
+        return [_run_trial(j) for j in jobs]
+    return list(pool.map(_run_trial, jobs, chunksize=max(len(jobs) // (4 * cfg.workers), 1)))
+
+
+def _stats(x: np.ndarray) -> tuple[float, float]:
+    x = x[np.isfinite(x)]
+    return (float(np.mean(x)), float(np.std(x, ddof=1))) if len(x) > 1 else (math.nan, math.nan)
+
+
+def summarise(trials: list[dict], paper: pd.DataFrame, tasks) -> dict:
+    """Across-participant mean and SD of each metric, simulated and paper; KS on takeover times."""
+    sim = pd.DataFrame(trials)
+    out = {}
+    for task in tasks:
+        s, p = sim[sim.task == task], paper[paper.task == task]
+        row = {}
+        for m in METRICS:
+            sm, ss = _stats(s[m].to_numpy(float))
+            pm, ps = _stats(p[m].to_numpy(float))
+            row[m] = {"sim_mean": sm, "sim_sd": ss, "paper_mean": pm, "paper_sd": ps}
+        tt = s["takeover_time_s"].to_numpy(float)
+        ks = ks_2samp(tt[np.isfinite(tt)], p["takeover_time_s"].to_numpy(float)) if np.isfinite(tt).sum() else None
+        row["ks_statistic"] = float(ks.statistic) if ks is not None else math.nan
+        row["ks_pvalue"] = float(ks.pvalue) if ks is not None else math.nan
+        row["incomplete"] = int((~np.isfinite(tt)).sum())
+        out[task] = row
+    return out
+
+
+def objective_value(summary: dict) -> float:
+    """Weighted squared relative errors of the across-participant statistics."""
+    f = 0.0
+    for row in summary.values():
+        tt = row["takeover_time_s"]
+        if not np.isfinite(tt["sim_mean"]):
+            return 1e6
+        f += _W_TT_MEAN * (tt["sim_mean"] / tt["paper_mean"] - 1.0) ** 2
+        f += _W_TT_SD * (tt["sim_sd"] / tt["paper_sd"] - 1.0) ** 2
+        for m in ("sw_angle_sd_deg", "yaw_rate_sd_deg_s"):
+            f += _W_SHAPE * (row[m]["sim_mean"] / row[m]["paper_mean"] - 1.0) ** 2
+        f += _W_INCOMPLETE * row["incomplete"]
+    return float(f)
+
+
+def calibrate(cfg: CalibrationConfig | None = None, base: PopulationSpec | None = None,
+              csv: str | Path | None = None, log=None) -> CalibrationResult:
+    """Fit :data:`HYPER_PARAMETERS`; deterministic for a given config."""
+    cfg = cfg or CalibrationConfig()
+    base = base or PopulationSpec()
+    paper = read_baseline_csv(csv)
+    for task in cfg.tasks:
+        if not (paper.task == task).any():
+            raise InputFileError(f"baseline data: no rows for task {task!r}")
+    history: list[dict] = []
+    pool = ProcessPoolExecutor(cfg.workers) if cfg.workers > 1 else None
+    try:
+        def evaluate(x) -> tuple[float, dict, list[dict]]:
+            trials = run_trials(apply_hyper(base, x), cfg, pool)
+            summ = summarise(trials, paper, cfg.tasks)
+            f = objective_value(summ)
+            history.append({"x": [float(v) for v in x], "objective": f})
+            if log:
+                log(f"eval {len(history):3d}  x={np.round(x, 3).tolist()}  f={f:.4f}")
+            return f, summ, trials
+
+        h0 = list(cfg.start_hands_on_s)
+        grid = [(aw, oc) for aw in cfg.awareness_grid_s for oc in cfg.overcorrection_grid]
+        scores = [evaluate([*h0, aw, oc])[0] for aw, oc in grid]
+        aw, oc = grid[int(np.argmin(scores))]
+
+        res = minimize(lambda h: evaluate([h[0], abs(h[1]), aw, oc])[0], np.array(h0), method="Nelder-Mead",
+                       options={"maxfev": cfg.max_evals, "xatol": 0.01, "fatol": 1e-4,
+                                "initial_simplex": np.array([h0, [h0[0] + 0.5, h0[1]], [h0[0], h0[1] + 0.2]])})
+        x = [float(res.x[0]), float(abs(res.x[1])), float(aw), float(oc)]
+        f, summ, trials = evaluate(x)
+    finally:
+        if pool is not None:
+            pool.shutdown()
+    return CalibrationResult(spec=apply_hyper(base, x), hyper=dict(zip(HYPER_PARAMETERS, x)), objective=f,
+                             evaluations=len(history), summary=summ, trials=trials, history=history)

@@ -1,0 +1,136 @@
+"""Write the calibrated population file and ``docs/calibration.md``."""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+
+from takeover.driver.calibration import METRICS, CalibrationConfig, CalibrationResult
+from takeover.driver.spec import PopulationSpec
+from takeover.io.files import atomic_write_json, atomic_write_text
+from takeover.vehicle.params import VehicleParams
+from takeover.vehicle.steady_state import steady_state
+
+__all__ = ["population_file_dict", "write_population_file", "calibration_markdown", "acceptance"]
+
+_LABELS = {
+    "takeover_time_s": "takeover time [s]", "torque_mean_Nm": "mean T_H [N m]", "torque_sd_Nm": "SD of T_H [N m]",
+    "sw_angle_mean_deg": "mean theta_sw [deg]", "sw_angle_sd_deg": "SD of theta_sw [deg]",
+    "yaw_rate_mean_deg_s": "mean yaw rate [deg/s]", "yaw_rate_sd_deg_s": "SD of yaw rate [deg/s]",
+}
+
+
+def population_file_dict(result: CalibrationResult, cfg: CalibrationConfig) -> dict:
+    """Content of ``population.json``: the spec the package ships plus how it was obtained."""
+    return {
+        "n": cfg.n, "seed": cfg.seed, "spec": result.spec.model_dump(),
+        "calibration": {"config": cfg.model_dump(), "hyper": result.hyper, "objective": result.objective,
+                        "evaluations": result.evaluations, "summary": result.summary, "trials": result.trials},
+    }
+
+
+def write_population_file(path: str | Path, result: CalibrationResult, cfg: CalibrationConfig) -> None:
+    """Write atomically."""
+    atomic_write_json(path, population_file_dict(result, cfg))
+
+
+def acceptance(summary: dict) -> dict[str, dict[str, bool]]:
+    """The issue's acceptance checks per task: mean +-5 %, SD +-30 %, KS p > 0.05."""
+    out = {}
+    for task, row in summary.items():
+        tt = row["takeover_time_s"]
+        out[task] = {
+            "mean_within_5pct": abs(tt["sim_mean"] / tt["paper_mean"] - 1.0) <= 0.05,
+            "sd_within_30pct": abs(tt["sim_sd"] / tt["paper_sd"] - 1.0) <= 0.30,
+            "ks_p_above_0.05": bool(row["ks_pvalue"] > 0.05),
+        }
+    return out
+
+
+def _f(v: float, nd: int = 2) -> str:
+    return "n/a" if v is None or (isinstance(v, float) and math.isnan(v)) else f"{v:.{nd}f}"
+
+
+def calibration_markdown(result: CalibrationResult, cfg: CalibrationConfig) -> str:
+    """The calibration report."""
+    ss = steady_state(VehicleParams(), 10.0, 1.0 / 190.0)
+    acc = acceptance(result.summary)
+    lines = [
+        "# Calibration of the synthetic drivers (baseline only)",
+        "",
+        "Written by `takeover calibrate`; do not edit by hand. The population is fitted to the",
+        "paper's per-participant **baseline** data (Supplementary Tables 1-2,",
+        "`src/takeover/data/baseline_participants.csv`). The `proposed` strategy is never",
+        "simulated by the calibration (`takeover.driver.calibration.FORBIDDEN_STRATEGIES`).",
+        "",
+        f"Population: n = {cfg.n}, seed = {cfg.seed}; strategy `{cfg.strategy}`; tasks "
+        f"{', '.join(cfg.tasks)}; each trial simulated to {cfg.post_tor_s:g} s after the TOR.",
+        f"Search: grid over awareness recovery x over-correction ({len(cfg.awareness_grid_s)} x "
+        f"{len(cfg.overcorrection_grid)}), then Nelder-Mead on the hands-on time (fixed start "
+        f"{cfg.start_hands_on_s[0]:g} s, SD {cfg.start_hands_on_s[1]:g} s); "
+        f"{result.evaluations} objective evaluations, final objective {result.objective:.4f}.",
+        "",
+        "## Fitted hyper-parameters",
+        "",
+        "| parameter | value |",
+        "|---|---|",
+        *[f"| `{k}` | {v:.3f} |" for k, v in result.hyper.items()],
+        "",
+        "## Simulated vs paper (across-participant mean +- SD)",
+        "",
+    ]
+    for task, row in result.summary.items():
+        lines += [f"### Task {task}", "", "| metric | paper | simulated | sim/paper (mean) |", "|---|---|---|---|"]
+        for m in METRICS:
+            r = row[m]
+            ratio = r["sim_mean"] / r["paper_mean"] if r["paper_mean"] else math.nan
+            lines.append(f"| {_LABELS[m]} | {_f(r['paper_mean'])} +- {_f(r['paper_sd'])} | "
+                         f"{_f(r['sim_mean'])} +- {_f(r['sim_sd'])} | {_f(ratio)} |")
+        a = acc[task]
+        lines += ["", f"Two-sample KS test on takeover times: D = {_f(row['ks_statistic'], 3)}, "
+                      f"p = {_f(row['ks_pvalue'], 3)}. Trials that never completed: {row['incomplete']}.",
+                  f"Acceptance: mean within 5 %: **{'yes' if a['mean_within_5pct'] else 'no'}**; "
+                  f"SD within 30 %: **{'yes' if a['sd_within_30pct'] else 'no'}**; "
+                  f"KS p > 0.05: **{'yes' if a['ks_p_above_0.05'] else 'no'}**.", ""]
+    lines += [
+        "## Levels the vehicle model cannot reach",
+        "",
+        f"Holding R = 190 m at 10 m/s with the paper's steering parameters (K_sw = 12 N m/rad,",
+        f"K_alig = -20 N m/rad) takes a column torque of {ss.torque_Nm:.2f} N m at a wheel angle of",
+        f"{math.degrees(ss.sw_angle_rad):.1f} deg. Once the automation has faded out, the driver's",
+        "hands must supply that torque, so the simulated mean T_H over the takeover window is set by",
+        "physics (and by the hands-off seconds at its start), not by the driver model. The paper",
+        "reports 0.9 N m in Task A, which is not consistent with its own vehicle parameters. We do",
+        "not fit the torque levels; we match the pattern: T_H in Task A several times that of Task B,",
+        "oscillating after the takeover and settling. The wheel-angle and yaw-rate means are likewise",
+        "fixed by the road (13.9 deg and 2.3 deg/s measured against a steady",
+        f"{math.degrees(ss.sw_angle_rad):.1f} deg and {math.degrees(ss.yaw_rate_rad_s):.2f} deg/s).",
+        "Only the takeover-time distribution and, with a small weight, the SDs of wheel angle and",
+        "yaw rate enter the objective (`takeover.driver.calibration.objective_value`).",
+        "",
+    ]
+    return "\n".join(lines)
+
+
+def write_calibration_doc(path: str | Path, result: CalibrationResult, cfg: CalibrationConfig) -> None:
+    """Write ``docs/calibration.md`` atomically."""
+    atomic_write_text(path, calibration_markdown(result, cfg))
+
+
+__all__.append("write_calibration_doc")
+
+
+def load_shipped() -> dict:
+    """The shipped ``population.json`` as a dict."""
+    from importlib import resources
+
+    return json.loads(resources.files("takeover.data").joinpath("population.json").read_text())
+
+
+def shipped_spec() -> PopulationSpec:
+    """The calibrated spec the package ships."""
+    return PopulationSpec.model_validate(load_shipped()["spec"])
+
+
+__all__ += ["load_shipped", "shipped_spec"]

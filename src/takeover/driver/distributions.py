@@ -1,0 +1,58 @@
+"""Population distributions given by their moments, sampled from standard normals.
+
+Participants are drawn as fixed standard-normal scores ``z`` (one per
+parameter) that are mapped through the distributions. Changing a
+hyper-parameter therefore moves every participant smoothly (common random
+numbers), which keeps the calibration objective deterministic and smooth.
+"""
+
+from __future__ import annotations
+
+import math
+
+from pydantic import BaseModel, ConfigDict, Field, model_validator
+
+__all__ = ["LogNormal", "Normal", "lognormal_mu_sigma"]
+
+
+def lognormal_mu_sigma(mean: float, sd: float) -> tuple[float, float]:
+    """Parameters ``(mu, sigma)`` of the log-normal with the given mean and SD."""
+    if mean <= 0:
+        raise ValueError("mean must be > 0")
+    sigma2 = math.log1p((sd / mean) ** 2)
+    return math.log(mean) - 0.5 * sigma2, math.sqrt(sigma2)
+
+
+class LogNormal(BaseModel):
+    """Log-normal by its mean and SD (in the parameter's unit), optionally clipped."""
+
+    model_config = ConfigDict(extra="forbid", frozen=True)
+    mean: float = Field(gt=0, description="mean, in the parameter's unit")
+    sd: float = Field(ge=0, description="standard deviation, in the parameter's unit")
+    low: float = Field(0.0, ge=0, description="lower clip")
+    high: float = Field(1e9, gt=0, description="upper clip")
+
+    @model_validator(mode="after")
+    def _order(self) -> "LogNormal":
+        if self.low >= self.high:
+            raise ValueError("low must be < high")
+        return self
+
+    def from_z(self, z: float) -> float:
+        """Value at standard-normal score ``z``."""
+        mu, sigma = lognormal_mu_sigma(self.mean, self.sd)
+        return float(min(max(math.exp(mu + sigma * z), self.low), self.high))
+
+
+class Normal(BaseModel):
+    """Normal by its mean and SD, clipped to ``[low, high]``."""
+
+    model_config = ConfigDict(extra="forbid", frozen=True)
+    mean: float = Field(description="mean, in the parameter's unit")
+    sd: float = Field(ge=0, description="standard deviation, in the parameter's unit")
+    low: float = Field(-1e9, description="lower clip")
+    high: float = Field(1e9, description="upper clip")
+
+    def from_z(self, z: float) -> float:
+        """Value at standard-normal score ``z``."""
+        return float(min(max(self.mean + self.sd * z, self.low), self.high))

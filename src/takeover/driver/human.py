@@ -1,0 +1,92 @@
+"""The synthetic human driver: NDA, reaction, awareness, arms, preview steering, haptics."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from takeover.driver.attention import ReactionTimes, awareness, sample_reaction_times
+from takeover.driver.haptic import HapticFollower
+from takeover.driver.neuromuscular import arm_impedance, stiffness
+from takeover.driver.params import DriverParams
+from takeover.driver.steering import PreviewPoints, TwoPointSteering
+from takeover.sim.interfaces import DriverAction, DriverObservation
+
+__all__ = ["HumanDriver", "DEFAULT_FEEL_NM_RAD"]
+
+#: Centring stiffness of the wheel as felt in steady cornering, which the
+#: driver learns in the practice drive (K_sw plus the small aligning part).
+DEFAULT_FEEL_NM_RAD = 12.0
+
+
+class HumanDriver:
+    """A driver reading a phone until the TOR, then taking over.
+
+    Parameters
+    ----------
+    params : the participant's hidden parameters.
+    feel_Nm_rad : the wheel's centring stiffness in the driver's internal model.
+    settled : start fully aware with active arms on the wheel (no takeover).
+
+    The active torque is ``T_act = e (K_feel_hat theta_d) + remnant + follow``;
+    the arms hold the wheel about ``theta_d`` with stiffness ``K(t)``, so the
+    torque sensor reads ``T_act + K (theta_d - theta) - B theta_dot - J theta_ddot``.
+    """
+
+    def __init__(self, params: DriverParams | None = None, feel_Nm_rad: float = DEFAULT_FEEL_NM_RAD,
+                 settled: bool = False):
+        self.params = params or DriverParams()
+        self.feel_Nm_rad = feel_Nm_rad
+        self.settled = settled
+        self.reaction: ReactionTimes | None = None
+        self._rng: np.random.Generator | None = None
+
+    # -- protocol -------------------------------------------------------
+    def reset(self, scenario, rng: np.random.Generator) -> None:
+        p = self.params
+        self._rng = rng
+        if self.settled:
+            self.reaction = ReactionTimes(-1e3, -1e3)
+        else:
+            self.reaction = sample_reaction_times(p.eyes_on_road_s, p.hands_on_s, p.reaction_jitter_s, rng)
+        v = scenario.speed_m_s
+        self._preview = PreviewPoints(scenario.road, v * p.near_time_s, v * p.far_time_s)
+        self._steer = None
+        self._follow = HapticFollower(p.compliance, p.haptic_gain, p.haptic_tau_s)
+        self._remnant = 0.0
+        self._grabbed = False
+        self.awareness = 0.0
+
+    def step(self, obs: DriverObservation) -> DriverAction:
+        p, rt = self.params, self.reaction
+        assert rt is not None and self._rng is not None, "reset() first"
+        # draw every period so the noise at time t is common to all strategies
+        xi = float(self._rng.standard_normal())
+        t_tor = -1e3 if self.settled else obs.tor_time_s
+        t_eyes, t_hands = t_tor + rt.eyes_on_road_s, t_tor + rt.hands_on_s
+        t = obs.t_s
+        if t < t_eyes:
+            return DriverAction()  # on the phone: hands off, gaze down
+        a = self.awareness = awareness(t - t_eyes, p.awareness_tau_s)
+        if self._steer is None:
+            self._steer = TwoPointSteering(p.gain_far, p.gain_near, p.gain_int, p.delay_s, obs.dt_s)
+        near, far = self._preview.angles(obs.x_m, obs.y_m, obs.psi_rad, obs.target_lane_offset_m)
+        self._steer.perceive(near, far)
+        if t < t_hands:
+            return DriverAction(hands_on=False, attention_high=True)
+        if not self._grabbed:  # grab the wheel where it is
+            self._grabbed = True
+            self._steer.theta_d = obs.sw_angle_rad
+        theta_d = self._steer.step(1.0 + (p.overcorrection - 1.0) * (1.0 - a))
+        th = t - t_hands
+        k = stiffness(th, p.stiffness_relaxed_Nm_rad, p.stiffness_active_Nm_rad, p.stiffness_tau_s)
+        engage = 1.0 - math.exp(-th / p.stiffness_tau_s)
+        feel = self.feel_Nm_rad * (1.0 + p.feel_error * (1.0 - a))
+        phi = math.exp(-obs.dt_s / p.remnant_tau_s)
+        sd = p.remnant_Nm + p.remnant_unaware_Nm * (1.0 - a)
+        self._remnant = phi * self._remnant + math.sqrt(1.0 - phi * phi) * sd * xi
+        follow = engage * self._follow.step(obs.torque_haptic_Nm, obs.dt_s)
+        t_act = engage * feel * theta_d + self._remnant + follow
+        hands = arm_impedance(k, p.damping_ratio, p.inertia_kgm2, theta_d, t_act)
+        return DriverAction(hands=hands, hands_on=True, attention_high=True)

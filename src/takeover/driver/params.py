@@ -1,0 +1,53 @@
+"""Hidden parameters of one synthetic driver (the controller never sees them)."""
+
+from __future__ import annotations
+
+from pydantic import BaseModel, ConfigDict, Field, model_validator
+
+__all__ = ["DriverParams"]
+
+
+class DriverParams(BaseModel):
+    """One participant's true characteristics. See ``docs/driver-model.md``.
+
+    Times are measured from the takeover request (TOR).
+    """
+
+    model_config = ConfigDict(extra="forbid", frozen=True)
+    participant: int = Field(0, ge=0, description="participant id (0 = unnamed)")
+    # NDA and reaction to the TOR
+    eyes_on_road_s: float = Field(1.0, ge=0, le=30, description="TOR to gaze back on the road [s]")
+    hands_on_s: float = Field(2.5, ge=0, le=30, description="TOR to hands on the wheel [s]")
+    reaction_jitter_s: float = Field(0.1, ge=0, le=2, description="SD of the run-to-run jitter of both reaction times [s]")
+    # attention and situation awareness
+    awareness_tau_s: float = Field(1.5, gt=0, le=30, description="time constant of awareness recovery after eyes on road [s]")
+    # neuromuscular arms (eq. 1)
+    stiffness_relaxed_Nm_rad: float = Field(1.0, gt=0, le=2.5, description="arm stiffness K at hands-on [N m/rad], below K1")
+    stiffness_active_Nm_rad: float = Field(6.0, gt=2.5, le=30, description="active arm stiffness [N m/rad]")
+    stiffness_tau_s: float = Field(0.6, gt=0, le=10, description="time constant of the stiffness and grip build-up after hands-on [s]")
+    damping_ratio: float = Field(0.5, gt=0, le=3, description="arm damping B_dr = 2 zeta sqrt(K J_dr) [-]")
+    inertia_kgm2: float = Field(0.05, ge=0, le=0.5, description="arm inertia about the column J_dr [kg m^2]")
+    # steering intention: two-point visual control
+    delay_s: float = Field(0.2, ge=0, le=1, description="perception-action delay [s]")
+    near_time_s: float = Field(0.5, gt=0, le=3, description="near point look-ahead time [s]")
+    far_time_s: float = Field(2.0, gt=0, le=8, description="far point look-ahead time [s]")
+    gain_far: float = Field(4.0, ge=0, le=100, description="k_f, far-point angle-rate gain [rad wheel / rad]")
+    gain_near: float = Field(1.5, ge=0, le=100, description="k_n, near-point angle-rate gain [rad wheel / rad]")
+    gain_int: float = Field(1.0, ge=0, le=100, description="k_I, near-point angle gain [rad wheel / (rad s)]")
+    overcorrection: float = Field(3.0, ge=1, le=10, description="gain factor at zero awareness (1 = none) [-]")
+    feel_error: float = Field(0.0, ge=-0.8, le=2, description="relative error of the internal wheel-feel model at zero awareness [-]")
+    remnant_Nm: float = Field(0.05, ge=0, le=2, description="remnant torque SD when fully aware [N m]")
+    remnant_unaware_Nm: float = Field(0.3, ge=0, le=5, description="extra remnant torque SD at zero awareness [N m]")
+    remnant_tau_s: float = Field(0.15, gt=0, le=2, description="correlation time of the remnant [s]")
+    # response to haptic torque (true values of what eq. 5 assumes)
+    compliance: float = Field(0.5, ge=0, le=1, description="fraction of the felt haptic torque the driver follows [-]")
+    haptic_gain: float = Field(6.0, ge=0, le=30, description="true lambda of the driver's haptic response [-]")
+    haptic_tau_s: float = Field(0.5, gt=0, le=5, description="true tau_H of the driver's haptic response [s]")
+
+    @model_validator(mode="after")
+    def _order(self) -> "DriverParams":
+        if self.hands_on_s < self.eyes_on_road_s:
+            raise ValueError("hands_on_s must be >= eyes_on_road_s")
+        if self.far_time_s <= self.near_time_s:
+            raise ValueError("far_time_s must be > near_time_s")
+        return self

@@ -1,0 +1,79 @@
+"""Population-level distributions of the driver parameters (``PopulationSpec``)."""
+
+from __future__ import annotations
+
+from pydantic import BaseModel, ConfigDict, Field
+
+from takeover.driver.distributions import LogNormal, Normal
+from takeover.driver.params import DriverParams
+
+__all__ = ["PopulationSpec", "Z_FIELDS", "draw_params"]
+
+#: Order of the standard-normal scores drawn per participant. Append only:
+#: reordering would change every participant of every seed.
+Z_FIELDS = (
+    "hands_on_s", "eyes_fraction", "awareness_tau_s", "stiffness_relaxed_Nm_rad",
+    "stiffness_active_Nm_rad", "stiffness_tau_s", "damping_ratio", "inertia_kgm2", "delay_s",
+    "gain_scale", "overcorrection", "feel_error", "remnant_Nm", "remnant_unaware_Nm",
+    "compliance", "haptic_gain", "haptic_tau_s",
+)
+
+
+def _ln(mean, sd, low=0.0, high=1e9):
+    return Field(default_factory=lambda: LogNormal(mean=mean, sd=sd, low=low, high=high))
+
+
+def _n(mean, sd, low=-1e9, high=1e9):
+    return Field(default_factory=lambda: Normal(mean=mean, sd=sd, low=low, high=high))
+
+
+class PopulationSpec(BaseModel):
+    """Distributions from which participants are drawn. Units as in :class:`DriverParams`.
+
+    Defaults are literature orders of magnitude (``docs/driver-model.md``);
+    the shipped default population overrides the calibrated ones
+    (``docs/calibration.md``).
+    """
+
+    model_config = ConfigDict(extra="forbid", frozen=True)
+    hands_on_s: LogNormal = _ln(2.8, 0.5, 0.8, 10.0)
+    eyes_fraction: Normal = _n(0.45, 0.08, 0.2, 0.8)
+    reaction_jitter_s: float = Field(0.1, ge=0, le=2, description="run-to-run SD of the reaction times [s]")
+    awareness_tau_s: LogNormal = _ln(1.5, 0.4, 0.3, 10.0)
+    stiffness_relaxed_Nm_rad: LogNormal = _ln(1.2, 0.4, 0.3, 2.4)
+    stiffness_active_Nm_rad: LogNormal = _ln(6.0, 1.5, 3.0, 15.0)
+    stiffness_tau_s: LogNormal = _ln(0.6, 0.2, 0.15, 3.0)
+    damping_ratio: Normal = _n(0.5, 0.1, 0.2, 1.2)
+    inertia_kgm2: Normal = _n(0.05, 0.01, 0.02, 0.1)
+    delay_s: Normal = _n(0.2, 0.04, 0.1, 0.4)
+    near_time_s: float = Field(0.5, gt=0, le=3, description="near point look-ahead [s]")
+    far_time_s: float = Field(2.0, gt=0, le=8, description="far point look-ahead [s]")
+    gain_far: float = Field(4.0, ge=0, le=100, description="nominal k_f [-]")
+    gain_near: float = Field(1.5, ge=0, le=100, description="nominal k_n [-]")
+    gain_int: float = Field(1.0, ge=0, le=100, description="nominal k_I [1/s]")
+    gain_scale: LogNormal = _ln(1.0, 0.15, 0.5, 2.0)
+    overcorrection: LogNormal = _ln(3.0, 0.6, 1.0, 8.0)
+    feel_error: Normal = _n(0.0, 0.2, -0.5, 1.0)
+    remnant_Nm: LogNormal = _ln(0.05, 0.02, 0.0, 0.5)
+    remnant_unaware_Nm: LogNormal = _ln(0.3, 0.1, 0.0, 2.0)
+    remnant_tau_s: float = Field(0.15, gt=0, le=2, description="remnant correlation time [s]")
+    compliance: Normal = _n(0.5, 0.2, 0.0, 1.0)
+    haptic_gain: LogNormal = _ln(6.0, 1.5, 0.5, 20.0)
+    haptic_tau_s: LogNormal = _ln(0.5, 0.15, 0.1, 2.0)
+
+
+def draw_params(spec: PopulationSpec, participant: int, z) -> DriverParams:
+    """Map one participant's standard-normal scores ``z`` (ordered as ``Z_FIELDS``)."""
+    zz = dict(zip(Z_FIELDS, (float(v) for v in z)))
+    val = {f: getattr(spec, f).from_z(zz[f]) for f in Z_FIELDS}
+    hands = val["hands_on_s"]
+    g = val.pop("gain_scale")
+    return DriverParams(
+        participant=participant,
+        eyes_on_road_s=hands * val.pop("eyes_fraction"),
+        reaction_jitter_s=spec.reaction_jitter_s,
+        near_time_s=spec.near_time_s, far_time_s=spec.far_time_s,
+        gain_far=spec.gain_far * g, gain_near=spec.gain_near * g, gain_int=spec.gain_int * g,
+        remnant_tau_s=spec.remnant_tau_s,
+        **val,
+    )

@@ -1,0 +1,134 @@
+"""Per-trial metrics: the paper's four (Methods, Statistical Analysis) plus field-standard ones.
+
+Windows
+-------
+* **Takeover window** ``[TOR, TOR + takeover time]``, each participant's own: the
+  paper's means and SDs of driver torque, steering-wheel angle and yaw rate. A trial
+  that never completes uses ``[TOR, end of trace]``.
+* **Post-TOR window** ``[TOR, end of trace]``, the same length under every strategy:
+  max |lateral error|, lane departure, SDLP, reversal rate, max |lateral acceleration|.
+
+Signs (see docs/deviations.md, S1)
+----------------------------------
+Means of driver torque and yaw rate are of the signed signals; the mean steering-wheel
+angle is of ``|theta_sw|``. All SDs are of the signed signals.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Literal
+
+import numpy as np
+from pydantic import BaseModel, ConfigDict, Field
+
+from takeover.metrics.reversals import ReversalSettings, reversal_rate_per_min
+from takeover.metrics.takeover_time import takeover_time
+
+__all__ = ["MetricSettings", "PAPER_METRICS", "TRIAL_METRIC_COLUMNS", "trial_metrics", "lane_departure"]
+
+#: The paper's four metrics (Figs. 5-6): column names in ``metrics.csv``.
+PAPER_METRICS = ("takeover_time_s", "torque_sd_Nm", "sw_angle_sd_deg", "yaw_rate_sd_deg_s")
+
+#: Per-trial metric columns, in ``metrics.csv`` order.
+TRIAL_METRIC_COLUMNS = (
+    "completed", "takeover_time_s", "torque_mean_Nm", "torque_sd_Nm", "sw_angle_mean_deg",
+    "sw_angle_sd_deg", "yaw_rate_mean_deg_s", "yaw_rate_sd_deg_s", "max_abs_lateral_error_m",
+    "lane_departure", "sdlp_m", "reversal_rate_per_min", "max_abs_lateral_accel_m_s2",
+    # extras: other readings of the ambiguous definitions, for calibration and checks
+    "takeover_time_start_s", "torque_abs_mean_Nm", "sw_angle_signed_mean_deg",
+    "yaw_rate_abs_mean_deg_s", "max_lane_exceedance_m",
+)
+
+
+class MetricSettings(BaseModel):
+    """How the per-trial metrics are computed."""
+
+    model_config = ConfigDict(extra="forbid", frozen=True)
+    hold_s: float = Field(1.5, gt=0, le=10, description="alpha must hold in the band this long [s]")
+    alpha_low: float = Field(0.9, ge=0, le=1, description="lower edge of the alpha band [-]")
+    alpha_high: float = Field(1.0, ge=0, le=1.5, description="upper edge of the alpha band [-]")
+    anchor: Literal["end", "start"] = Field("end", description="takeover time ends at the end or the start of the hold")
+    torque_signal: Literal["measured", "true"] = Field("measured", description="torque-sensor reading or the true hand torque")
+    reversal: ReversalSettings = Field(default_factory=ReversalSettings)
+
+
+def _sd(x: np.ndarray) -> float:
+    return float(np.std(x, ddof=1)) if len(x) > 1 else math.nan
+
+
+def lane_departure(lane_offset_m: np.ndarray, target_offset_m: np.ndarray, lane_width_m: float,
+                   vehicle_width_m: float) -> tuple[bool, float]:
+    """Whether any wheel left the allowed lanes, and by how much at most [m].
+
+    The allowed region at each sample is the start lane (centred at offset 0) joined
+    with the target lane (centred at ``target_offset_m``): crossing the line between
+    them is the commanded manoeuvre. Wheels sit at the vehicle offset +- half its width.
+    """
+    lo = np.minimum(0.0, target_offset_m) - 0.5 * lane_width_m
+    hi = np.maximum(0.0, target_offset_m) + 0.5 * lane_width_m
+    half = 0.5 * vehicle_width_m
+    excess = np.maximum((lane_offset_m + half) - hi, lo - (lane_offset_m - half))
+    worst = float(np.max(excess)) if len(excess) else -math.inf
+    return bool(worst > 0.0), max(worst, 0.0)
+
+
+def trial_metrics(trace, scenario, settings: MetricSettings | None = None,
+                  vehicle_width_m: float | None = None) -> dict:
+    """Metrics of one trial.
+
+    Parameters
+    ----------
+    trace : a :class:`~takeover.sim.trace.Trace` or a mapping of its columns.
+    scenario : the :class:`~takeover.road.scenario.Scenario` that was simulated.
+    settings : metric definitions; the defaults are the documented ones.
+    vehicle_width_m : for lane departure; default ``VehicleParams().width_m``.
+
+    Returns
+    -------
+    dict with the keys of :data:`TRIAL_METRIC_COLUMNS` (floats, NaN where undefined).
+    """
+    s = settings or MetricSettings()
+    cols = trace.columns if hasattr(trace, "columns") else trace
+    if vehicle_width_m is None:
+        from takeover.vehicle.params import VehicleParams
+
+        vehicle_width_m = VehicleParams().width_m
+    t = np.asarray(cols["t_s"], dtype=float)
+    tor = float(scenario.tor_time_s)
+    alpha = np.asarray(cols["alpha"], dtype=float)
+    tt = takeover_time(t, alpha, tor, s.hold_s, (s.alpha_low, s.alpha_high), s.anchor)
+    tt_start = takeover_time(t, alpha, tor, s.hold_s, (s.alpha_low, s.alpha_high), "start")
+    completed = not math.isnan(tt)
+    post = t >= tor - 1e-9
+    win = post & (t <= tor + tt + 1e-9) if completed else post
+
+    torque = np.asarray(cols["torque_driver_meas_Nm" if s.torque_signal == "measured" else "torque_driver_Nm"])[win]
+    sw = np.degrees(np.asarray(cols["sw_angle_rad"]))[win]
+    yaw = np.degrees(np.asarray(cols["yaw_rate_rad_s"]))[win]
+    nan = math.nan
+    lat_err = np.asarray(cols["lateral_error_m"])[post]
+    dep, exceed = lane_departure(np.asarray(cols["lane_offset_m"])[post],
+                                 np.asarray(cols["target_lane_offset_m"])[post],
+                                 scenario.config.lane_width_m, vehicle_width_m)
+    any_post = bool(post.any())
+    return {
+        "completed": completed,
+        "takeover_time_s": tt,
+        "torque_mean_Nm": float(np.mean(torque)) if len(torque) else nan,
+        "torque_sd_Nm": _sd(torque),
+        "sw_angle_mean_deg": float(np.mean(np.abs(sw))) if len(sw) else nan,
+        "sw_angle_sd_deg": _sd(sw),
+        "yaw_rate_mean_deg_s": float(np.mean(yaw)) if len(yaw) else nan,
+        "yaw_rate_sd_deg_s": _sd(yaw),
+        "max_abs_lateral_error_m": float(np.max(np.abs(lat_err))) if any_post else nan,
+        "lane_departure": dep,
+        "sdlp_m": _sd(lat_err),
+        "reversal_rate_per_min": reversal_rate_per_min(t[post], np.asarray(cols["sw_angle_rad"])[post], s.reversal),
+        "max_abs_lateral_accel_m_s2": float(np.max(np.abs(np.asarray(cols["lateral_accel_m_s2"])[post]))) if any_post else nan,
+        "takeover_time_start_s": tt_start,
+        "torque_abs_mean_Nm": float(np.mean(np.abs(torque))) if len(torque) else nan,
+        "sw_angle_signed_mean_deg": float(np.mean(sw)) if len(sw) else nan,
+        "yaw_rate_abs_mean_deg_s": float(np.mean(np.abs(yaw))) if len(yaw) else nan,
+        "max_lane_exceedance_m": exceed,
+    }

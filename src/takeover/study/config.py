@@ -1,0 +1,100 @@
+"""Study settings (``takeover study --config STUDY.toml``) and their fingerprint."""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import re
+from pathlib import Path
+
+from pydantic import BaseModel, ConfigDict, Field, field_validator
+
+from takeover.errors import ConfigError
+from takeover.metrics.trial import MetricSettings
+from takeover.sim.config import SimConfig
+
+__all__ = ["StudyConfig", "load_study_config", "validate_study", "config_hash", "task_label", "PAPER_TASKS", "PAPER_STRATEGIES"]
+
+PAPER_TASKS = ("A", "B")
+PAPER_STRATEGIES = ("baseline", "proposed")
+
+
+class StudyConfig(BaseModel):
+    """Participants x tasks x strategies, with the simulation and metric settings.
+
+    Execution settings (jobs, executor) are not part of it: they never change results.
+    """
+
+    model_config = ConfigDict(extra="forbid", frozen=True)
+    participants: int = Field(26, ge=2, le=100_000, description="number of participants (>= 2 for paired tests)")
+    tasks: tuple[str, ...] = Field(PAPER_TASKS, min_length=1, description="task names (A, B, straight) or scenario .toml paths")
+    strategies: tuple[str, ...] = Field(PAPER_STRATEGIES, min_length=1, description="takeover strategies, the first is the reference")
+    seed: int = Field(0, ge=0, lt=2**63, description="study seed; trial seeds derive from it")
+    population_seed: int | None = Field(None, ge=0, lt=2**63, description="seed of the synthetic population (default: the package's calibrated one)")
+    duration_s: float | None = Field(None, gt=0, le=600, description="simulated time per trial [s] (default: the scenario's)")
+    sim: SimConfig = Field(default_factory=SimConfig)
+    metrics: MetricSettings = Field(default_factory=MetricSettings)
+
+    @field_validator("tasks", "strategies")
+    @classmethod
+    def _unique(cls, v: tuple[str, ...]) -> tuple[str, ...]:
+        if len(set(v)) != len(v):
+            raise ValueError("entries must be unique")
+        return v
+
+
+def task_label(task: str) -> str:
+    """Short, file-name-safe label of a task (the stem of a scenario file)."""
+    stem = Path(task).stem if task.endswith(".toml") else task
+    return re.sub(r"[^A-Za-z0-9_.-]+", "-", stem)
+
+
+def validate_study(cfg: StudyConfig) -> None:
+    """Check strategy and task names now, before any trial runs (one-line errors)."""
+    from takeover.control.controller import STRATEGIES
+    from takeover.road.library import load_scenario
+
+    for s in cfg.strategies:
+        if s not in STRATEGIES:
+            raise ConfigError(f"strategies: unknown strategy {s!r}; available: {', '.join(STRATEGIES)}")
+    labels = [task_label(t) for t in cfg.tasks]
+    if len(set(labels)) != len(labels):
+        raise ConfigError(f"tasks: two tasks share the label {labels!r}; rename a scenario file")
+    for t in cfg.tasks:
+        load_scenario(t, cfg.sim.scenario.model_dump())
+
+
+def config_hash(cfg: StudyConfig) -> str:
+    """SHA-256 of the canonical JSON of the config (scenario files by content)."""
+    payload = cfg.model_dump(mode="json")
+    payload["task_files"] = {t: Path(t).read_text() for t in cfg.tasks if t.endswith(".toml")}
+    try:  # the shipped population spec is part of the study too
+        from takeover.driver.population import default_spec
+
+        payload["population_spec"] = default_spec().model_dump(mode="json")
+    except ImportError:
+        payload["population_spec"] = None
+    text = json.dumps(payload, sort_keys=True, separators=(",", ":"))
+    return hashlib.sha256(text.encode()).hexdigest()
+
+
+def load_study_config(path: str | Path | None = None, **overrides) -> StudyConfig:
+    """A study config from a TOML file (or the defaults), with CLI overrides on top.
+
+    ``overrides`` set to None are ignored; ``tasks``/``strategies`` may be comma lists.
+    """
+    from pydantic import ValidationError
+
+    from takeover.io.config import read_toml, validation_message
+
+    data = read_toml(path) if path is not None else {}
+    for k, v in overrides.items():
+        if v is None:
+            continue
+        if k in ("tasks", "strategies") and isinstance(v, str):
+            v = tuple(x.strip() for x in v.split(",") if x.strip())
+        data[k] = v
+    try:
+        return StudyConfig.model_validate(data)
+    except ValidationError as e:
+        raise ConfigError(validation_message(e, str(path) if path is not None else "study")) from None

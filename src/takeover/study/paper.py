@@ -1,0 +1,43 @@
+"""The paper's baseline results: per participant (Supplementary Tables 1-2) and as printed."""
+
+from __future__ import annotations
+
+from importlib import resources
+
+import pandas as pd
+
+__all__ = ["TABLE_METRICS", "TABLE_LABELS", "PAPER_TEXT_BASELINE", "baseline_participants", "paper_aggregate"]
+
+#: Columns of Supplementary Tables 1-2, in order.
+TABLE_METRICS = ("takeover_time_s", "torque_mean_Nm", "torque_sd_Nm", "sw_angle_mean_deg",
+                 "sw_angle_sd_deg", "yaw_rate_mean_deg_s", "yaw_rate_sd_deg_s")
+TABLE_LABELS = {
+    "takeover_time_s": "Takeover time (s)", "torque_mean_Nm": "Torque mean (Nm)",
+    "torque_sd_Nm": "Torque SD (Nm)", "sw_angle_mean_deg": "SW angle mean (deg)",
+    "sw_angle_sd_deg": "SW angle SD (deg)", "yaw_rate_mean_deg_s": "Yaw rate mean (deg/s)",
+    "yaw_rate_sd_deg_s": "Yaw rate SD (deg/s)",
+}
+
+#: Baseline mean +- SD across participants as printed in the Results section.
+PAPER_TEXT_BASELINE = {
+    "A": {"takeover_time_s": (8.0, 0.6), "torque_mean_Nm": (0.9, 0.21),
+          "sw_angle_mean_deg": (13.9, 1.7), "yaw_rate_mean_deg_s": (2.3, 0.5)},
+    "B": {"takeover_time_s": (7.9, 0.8), "torque_mean_Nm": (0.33, 0.1),
+          "sw_angle_mean_deg": (6.44, 1.6), "yaw_rate_mean_deg_s": (0.8, 0.37)},
+}
+
+
+def baseline_participants() -> pd.DataFrame:
+    """The 26 participants' baseline values for tasks A and B."""
+    with resources.files("takeover.data").joinpath("baseline_participants.csv").open() as f:
+        return pd.read_csv(f)
+
+
+def paper_aggregate() -> pd.DataFrame:
+    """Mean and SD (ddof = 1) across participants per task and table metric."""
+    d = baseline_participants()
+    rows = []
+    for task, g in d.groupby("task", sort=True):
+        for m in TABLE_METRICS:
+            rows.append({"task": task, "metric": m, "mean": float(g[m].mean()), "sd": float(g[m].std(ddof=1))})
+    return pd.DataFrame(rows)

@@ -1,0 +1,89 @@
+"""``takeover study``: validate, run the missing trials, then write tables, figures and report."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from pathlib import Path
+
+import pandas as pd
+
+from takeover.io.files import atomic_write_text
+from takeover.metrics.trial import TRIAL_METRIC_COLUMNS
+from takeover.study.config import StudyConfig, validate_study
+from takeover.study.executors import check_execution, execute
+from takeover.study.progress import progress_bar
+from takeover.study.stats import paired_stats, summary_table
+from takeover.study.store import StudyDir
+from takeover.study.trials import make_specs
+
+__all__ = ["METRICS_COLUMNS", "StudyResult", "run_study", "collect_metrics"]
+
+#: ``metrics.csv`` columns, in order.
+METRICS_COLUMNS = ("task", "strategy", "participant", "seed") + TRIAL_METRIC_COLUMNS
+
+
+@dataclass
+class StudyResult:
+    """What a finished study produced."""
+
+    out: Path
+    metrics: pd.DataFrame
+    stats: pd.DataFrame
+    counts: pd.DataFrame
+    ran: int
+    reused: int
+
+
+def collect_metrics(store: StudyDir, cfg: StudyConfig) -> pd.DataFrame:
+    """All trial rows of the study, in spec order (task, strategy, participant)."""
+    rows = []
+    for spec in make_specs(cfg):
+        row = store.done(spec)
+        if row is None:
+            raise RuntimeError(f"trial {spec.key} has no result")
+        rows.append({c: row.get(c, math.nan) for c in METRICS_COLUMNS})
+    df = pd.DataFrame(rows, columns=list(METRICS_COLUMNS))
+    for c in ("completed", "lane_departure"):
+        df[c] = df[c].astype(bool)
+    return df
+
+
+def run_study(cfg: StudyConfig, out: str | Path, jobs: int | None = None, executor: str = "local",
+              scheduler: str | None = None, quiet: bool = False, population=None,
+              figures: bool = True, dask_processes: bool = True) -> StudyResult:
+    """Run (or resume) a study in ``out`` and write all outputs.
+
+    Parameters
+    ----------
+    cfg : the study.
+    out : output directory; reopened if it holds the same study, refused if another.
+    jobs, executor, scheduler : where trials run (see :func:`~takeover.study.executors.execute`).
+    quiet : no progress bar.
+    population : object with ``make_driver(i)``; default: the package population.
+    figures : also draw figures and embed them in the report.
+    dask_processes : LocalCluster workers as processes.
+    """
+    validate_study(cfg)
+    jobs = check_execution(executor, jobs, scheduler)
+    store = StudyDir(out)
+    store.open(cfg)
+    specs = make_specs(cfg)
+    missing = [s for s in specs if store.done(s) is None]
+    cfg_json = cfg.model_dump_json()
+    with progress_bar(len(specs), len(specs) - len(missing), quiet) as advance:
+        def on_result(spec, row, parquet):
+            store.save(spec, row, parquet)
+            advance()
+
+        execute(missing, cfg_json, on_result, executor=executor, jobs=jobs, scheduler=scheduler,
+                population=population, dask_processes=dask_processes)
+    df = collect_metrics(store, cfg)
+    atomic_write_text(store.root / "metrics.csv", df.to_csv(index=False))
+    st = paired_stats(df, list(cfg.strategies))
+    atomic_write_text(store.root / "stats.csv", st.to_csv(index=False))
+    counts = summary_table(df, list(cfg.strategies))
+    from takeover.study.report import write_report
+
+    write_report(store, cfg, df, st, counts, figures=figures)
+    return StudyResult(store.root, df, st, counts, ran=len(missing), reused=len(specs) - len(missing))

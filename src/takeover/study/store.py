@@ -1,0 +1,77 @@
+"""A study directory: ``study.json`` (config + hash), ``trials/`` (one file pair per trial).
+
+Each trial's trace (``.parquet``) and metrics row (``.json``) are written atomically, trace
+first: a ``.json`` exists only for a finished trial, so a killed study resumes by running
+the trials without one.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+from pathlib import Path
+
+from takeover.errors import ConfigError
+from takeover.io.files import atomic_write_json, prepare_out_dir
+from takeover.study.config import StudyConfig, config_hash
+from takeover.study.trials import TrialSpec
+
+__all__ = ["StudyDir"]
+
+
+class StudyDir:
+    """Files of one study under ``root``."""
+
+    def __init__(self, root: str | os.PathLike):
+        self.root = Path(root)
+        self.trials = self.root / "trials"
+        self.figures = self.root / "figures"
+
+    def open(self, cfg: StudyConfig) -> bool:
+        """Create or reopen the directory for ``cfg``; True if it already held this study.
+
+        Raises :class:`ConfigError` if it holds a different study.
+        """
+        prepare_out_dir(self.root)
+        h = config_hash(cfg)
+        meta = self.root / "study.json"
+        if meta.is_file():
+            try:
+                old = json.loads(meta.read_text()).get("config_hash")
+            except (json.JSONDecodeError, AttributeError):
+                old = None
+            if old != h:
+                raise ConfigError(f"out: {str(self.root)!r} holds a different study (config hash "
+                                  f"{str(old)[:12]} != {h[:12]}); use another --out or remove it")
+            self.trials.mkdir(exist_ok=True)
+            return True
+        if self.trials.exists() and any(self.trials.iterdir()):
+            raise ConfigError(f"out: {str(self.root)!r} holds trials but no study.json; use another --out")
+        self.trials.mkdir(exist_ok=True)
+        atomic_write_json(meta, {"config_hash": h, "config": cfg.model_dump(mode="json")})
+        return False
+
+    def done(self, spec: TrialSpec) -> dict | None:
+        """The stored metrics row of a finished trial, or None."""
+        p = self.trials / f"{spec.key}.json"
+        if not p.is_file() or not (self.trials / f"{spec.key}.parquet").is_file():
+            return None
+        try:
+            row = json.loads(p.read_text())
+        except json.JSONDecodeError:
+            return None
+        return row if row.get("seed") == spec.seed else None
+
+    def save(self, spec: TrialSpec, row: dict, parquet: bytes) -> None:
+        """Write the trace, then the row (each via a temporary file and a rename)."""
+        target = self.trials / f"{spec.key}.parquet"
+        tmp = target.with_name(f".{target.name}.tmp")
+        with open(tmp, "wb") as f:
+            f.write(parquet)
+            f.flush()
+            os.fsync(f.fileno())
+        os.replace(tmp, target)
+        atomic_write_json(self.trials / f"{spec.key}.json", row)
+
+    def trace_path(self, spec: TrialSpec) -> Path:
+        return self.trials / f"{spec.key}.parquet"

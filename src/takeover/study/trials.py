@@ -1,0 +1,114 @@
+"""One study trial: its identity, its seed, and running it anywhere (pool or dask worker)."""
+
+from __future__ import annotations
+
+import io
+import zlib
+from dataclasses import asdict, dataclass
+from functools import lru_cache
+
+import numpy as np
+
+from takeover.study.config import StudyConfig, task_label
+
+__all__ = ["TrialSpec", "trial_seed", "make_specs", "run_trial", "default_population"]
+
+
+@dataclass(frozen=True, slots=True, order=True)
+class TrialSpec:
+    """Which trial: sorted by task, strategy and participant order of the study."""
+
+    task_index: int
+    strategy_index: int
+    participant: int
+    task: str
+    strategy: str
+    seed: int
+
+    @property
+    def key(self) -> str:
+        """File-name stem ``<task>_<strategy>_<participant>``."""
+        return f"{task_label(self.task)}_{self.strategy}_{self.participant:04d}"
+
+    def to_dict(self) -> dict:
+        return asdict(self)
+
+
+def trial_seed(study_seed: int, task: str, participant: int) -> int:
+    """Seed of participant ``participant`` in ``task``, shared by every strategy.
+
+    Common random numbers: under each strategy the same participant meets the same
+    sensor noise and the same own variability, so paired differences come from the
+    strategy alone.
+    """
+    ss = np.random.SeedSequence([study_seed, zlib.crc32(task_label(task).encode()), participant])
+    return int(ss.generate_state(1, dtype=np.uint32)[0])
+
+
+def make_specs(cfg: StudyConfig) -> list[TrialSpec]:
+    """All participant x task x strategy trials, in their deterministic order."""
+    return sorted(
+        TrialSpec(ti, si, p, task, strategy, trial_seed(cfg.seed, task, p))
+        for ti, task in enumerate(cfg.tasks)
+        for si, strategy in enumerate(cfg.strategies)
+        for p in range(1, cfg.participants + 1)
+    )
+
+
+@lru_cache(maxsize=4)
+def default_population(n: int, seed: int | None):
+    """The synthetic population of the driver package (``seed`` None: its default one),
+    or None where the package has none."""
+    try:
+        from takeover.driver.population import DEFAULT_SEED, Population
+    except ImportError:
+        return None
+    return Population(n, DEFAULT_SEED if seed is None else seed)
+
+
+@lru_cache(maxsize=8)
+def _scenario(task: str, overrides_json: str):
+    import json
+
+    from takeover.road.library import load_scenario
+
+    return load_scenario(task, json.loads(overrides_json))
+
+
+def run_trial(spec: TrialSpec, cfg_json: str, population=None) -> tuple[dict, bytes]:
+    """Simulate one trial; return its metrics row and its trace as Parquet bytes.
+
+    Parameters
+    ----------
+    spec : the trial.
+    cfg_json : ``StudyConfig.model_dump_json()`` (a string pickles cheaply everywhere).
+    population : object with ``make_driver(i)``; default: the package population
+        ``Population(participants, seed)``, or no driver if none is installed.
+
+    Returns
+    -------
+    ``(row, parquet_bytes)``: nothing is written here, so any worker can run it.
+    """
+    import json
+
+    import pyarrow as pa
+    import pyarrow.parquet as pq
+
+    from takeover.metrics.trial import trial_metrics
+    from takeover.sim.simulator import simulate
+
+    cfg = StudyConfig.model_validate_json(cfg_json)
+    scenario = _scenario(spec.task, json.dumps(cfg.sim.scenario.model_dump(), sort_keys=True))
+    pop = population if population is not None else default_population(cfg.participants, cfg.population_seed)
+    driver = pop.make_driver(spec.participant) if pop is not None else None
+    trace = simulate(scenario, spec.strategy, driver=driver, seed=spec.seed, config=cfg.sim,
+                     duration_s=cfg.duration_s)
+    row = {"task": task_label(spec.task), "strategy": spec.strategy, "participant": spec.participant,
+           "seed": spec.seed, **trial_metrics(trace, scenario, cfg.metrics)}
+    row = {k: (bool(v) if isinstance(v, (bool, np.bool_)) else float(v) if isinstance(v, np.floating) else v)
+           for k, v in row.items()}
+    buf = io.BytesIO()
+    table = pa.table(trace.columns).replace_schema_metadata(
+        {b"takeover": json.dumps({**trace.meta, "participant": spec.participant}, default=str).encode()})
+    pq.write_table(table, buf)
+    return row, buf.getvalue()

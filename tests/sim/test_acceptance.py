@@ -1,0 +1,68 @@
+"""Acceptance of the automation alone on the three scenarios (no driver)."""
+
+import numpy as np
+import pytest
+
+from takeover.metrics.tracking import lane_change_summary, tracking_summary
+from takeover.road.library import load_scenario
+from takeover.sim.simulator import simulate
+from takeover.vehicle.params import VehicleParams
+from takeover.vehicle.steady_state import steady_state
+
+DT = 0.02
+TOL = 1e-9
+
+
+@pytest.fixture(scope="module")
+def runs():
+    out = {}
+    for task in ("A", "B", "straight"):
+        sc = load_scenario(task)
+        out[task] = (sc, simulate(sc, seed=0))
+    return out
+
+
+@pytest.mark.parametrize("task", ["A", "B", "straight"])
+def test_torque_bounds_every_step(runs, task):
+    tr = runs[task][1]
+    t_ref = tr["torque_ref_Nm"]
+    assert np.all(np.abs(t_ref) <= 10.0 + TOL)
+    assert np.all(np.abs(np.diff(t_ref)) / DT <= 10.0 + TOL)
+    assert np.all(np.abs(tr["torque_automation_Nm"]) <= 10.0 + TOL)
+    summary = tracking_summary(tr.columns, DT)
+    assert summary["max_abs_torque_ref_rate_Nm_s"] == pytest.approx(np.max(np.abs(np.diff(t_ref))) / DT)
+
+
+def test_task_a_tracking(runs):
+    sc, tr = runs["A"]
+    s = tracking_summary(tr.columns, DT)
+    assert s["peak_abs_lateral_error_m"] <= 0.15
+    assert s["rms_lateral_error_m"] <= 0.05
+    # deep in the curve the automation holds the steady cornering torque and wheel angle
+    ss = steady_state(VehicleParams(), sc.speed_m_s, 1 / 190)
+    late = tr["t_s"] > 20.0
+    np.testing.assert_allclose(tr["torque_ref_Nm"][late], ss.torque_Nm, atol=0.1)
+    np.testing.assert_allclose(tr["sw_angle_rad"][late], ss.sw_angle_rad, atol=np.radians(0.5))
+    np.testing.assert_allclose(tr["lateral_accel_m_s2"][late], sc.speed_m_s**2 / 190, rtol=0.02)
+
+
+def test_task_b_lane_change(runs):
+    sc, tr = runs["B"]
+    t_sig = sc.events["signal_time_s"]
+    lc = lane_change_summary(tr.columns, t_sig, sc.lane_change_amplitude_m)
+    assert lc["final_lane_offset_m"] == pytest.approx(3.5, abs=0.1)
+    assert lc["lane_change_overshoot_m"] <= 0.2
+    assert 0.0 < lc["lane_change_settle_time_s"] <= 8.0
+    after = tr["t_s"] >= t_sig + lc["lane_change_settle_time_s"]
+    assert np.all(np.abs(tr["lane_offset_m"][after] - 3.5) <= 0.1)
+    # the MPC previews the planned path 1.82 s ahead, so it leans in by < 1 mm before the signal
+    before = tr["t_s"] < t_sig
+    assert np.all(np.abs(tr["lane_offset_m"][before]) < 1e-3)
+    assert np.all(tr["lane_offset_m"][tr["t_s"] < t_sig - 2.0] == 0.0)
+    assert tracking_summary(tr.columns, DT)["max_abs_lateral_accel_m_s2"] <= 2.0
+
+
+def test_straight_needs_no_torque(runs):
+    tr = runs["straight"][1]
+    assert np.max(np.abs(tr["torque_ref_Nm"])) < 1e-6
+    assert np.max(np.abs(tr["lateral_error_m"])) < 1e-6

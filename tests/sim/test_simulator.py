@@ -1,0 +1,75 @@
+"""Simulator: determinism, seeds, no global RNG; the trace and its parquet file."""
+
+import numpy as np
+import pytest
+
+from takeover.road.library import load_scenario
+from takeover.sim.simulator import simulate
+from takeover.sim.trace import EXTRA_COLUMNS, TRACE_COLUMNS, Trace
+
+
+@pytest.fixture(scope="module")
+def scenario_a():
+    return load_scenario("A")
+
+
+@pytest.fixture(scope="module")
+def run_a(scenario_a):
+    return simulate(scenario_a, seed=7, duration_s=12.0)
+
+
+def test_same_seed_gives_identical_traces(scenario_a, run_a):
+    again = simulate(scenario_a, seed=7, duration_s=12.0)      # same scenario object, reused
+    fresh = simulate(load_scenario("A"), seed=7, duration_s=12.0)
+    for other in (again, fresh):
+        assert other.columns.keys() == run_a.columns.keys()
+        for name, col in run_a.columns.items():
+            assert np.array_equal(col, other[name]), name
+        assert other.meta == run_a.meta
+
+
+def test_seed_changes_sensor_noise_only(scenario_a, run_a):
+    other = simulate(scenario_a, seed=8, duration_s=12.0)
+    assert not np.array_equal(other["torque_driver_meas_Nm"], run_a["torque_driver_meas_Nm"])
+    # nobody holds the wheel, so the sensor reads pure noise around the 0.01 N m floor
+    assert np.all(run_a["torque_driver_Nm"] == 0.0)
+    assert 0.005 < np.std(run_a["torque_driver_meas_Nm"]) < 0.02
+    assert other.meta["seed"] == 8
+
+
+def test_no_global_rng(scenario_a):
+    np.random.seed(123)
+    before = np.random.get_state()[1].copy()
+    simulate(scenario_a, seed=1, duration_s=1.0)
+    assert np.array_equal(np.random.get_state()[1], before)
+
+
+def test_trace_columns_and_layout(run_a):
+    dt = run_a.meta["dt_s"]
+    assert set(TRACE_COLUMNS) <= set(run_a.columns)
+    assert set(EXTRA_COLUMNS) <= set(run_a.columns)
+    n = int(round(12.0 / dt)) + 1
+    assert len(run_a) == n and all(len(c) == n for c in run_a.columns.values())
+    np.testing.assert_allclose(np.diff(run_a["t_s"]), dt, atol=1e-12)
+    assert run_a["t_s"][0] == 0.0
+    # TOR at station 80 m = 8 s
+    tor = run_a["tor_active"]
+    assert not tor[run_a["t_s"] < 8.0 - 1e-9].any() and tor[run_a["t_s"] >= 8.0].all()
+    assert run_a["station_m"][-1] == pytest.approx(120.0, abs=0.5)
+    # row 0 is the initial state; the command of row k acts on row k+1
+    assert run_a["sw_angle_rad"][0] == 0.0 and run_a["x_m"][0] == 0.0
+    assert run_a.meta["scenario"]["name"] == "A" and run_a.meta["strategy"] == "automation"
+
+
+def test_parquet_round_trip(run_a, tmp_path):
+    path = tmp_path / "trace.parquet"
+    run_a.to_parquet(path)
+    back = Trace.from_parquet(path)
+    assert not (tmp_path / "trace.parquet.tmp").exists()
+    assert back.meta == run_a.meta
+    assert list(back.columns) == list(run_a.columns)
+    for name, col in run_a.columns.items():
+        assert back[name].dtype == col.dtype, name
+        assert np.array_equal(back[name], col), name
+    frame = back.to_frame()
+    assert list(frame.columns[: len(TRACE_COLUMNS)]) == list(TRACE_COLUMNS)
