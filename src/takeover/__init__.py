@@ -5,5 +5,12 @@ driver-state assessment, authority allocation, predictive guidance and assistanc
 together with a closed-loop simulator, synthetic drivers and study tooling.
 """
 
+import os as _os
+
+# The dense problems here are tiny (<= 20 x 20): BLAS threads only add latency,
+# and on a loaded machine they oversubscribe the cores (seen: 7 ms per expm).
+for _v in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
+    _os.environ.setdefault(_v, "1")
+
 __version__ = "0.1.0"
 __all__ = ["__version__"]

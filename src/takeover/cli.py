@@ -34,13 +34,41 @@ def simulate(
     duration: Optional[float] = typer.Option(None, help="simulated time [s] (default: scenario's)"),
     config: Optional[Path] = typer.Option(None, help="simulation config TOML"),
     plot: bool = typer.Option(False, "--plot", help="also write trace.png"),
+    participant: Optional[int] = typer.Option(None, help="drive with this participant (1..) of the default population"),
 ) -> None:
     """Simulate one trial; write trace.parquet and metrics.json (and trace.png)."""
     from takeover.sim.run import run_simulate
 
     summary = run_simulate(task=task, strategy=strategy, out=out, seed=seed, duration=duration,
-                           config=config, plot=plot)
+                           config=config, plot=plot, participant=participant)
     typer.echo(summary)
+
+
+@app.command()
+def participants(
+    n: int = typer.Option(26, help="number of participants"),
+    seed: Optional[int] = typer.Option(None, help="population seed (default: the calibrated population's)"),
+    out: Optional[Path] = typer.Option(None, help="also save the population as JSON"),
+) -> None:
+    """List a population's hidden driver parameters as a table."""
+    from takeover.driver.commands import participants_table
+
+    typer.echo(participants_table(n, seed, out))
+
+
+@app.command()
+def calibrate(
+    out: Optional[Path] = typer.Option(None, help="population JSON to write (default: the shipped one)"),
+    doc: Optional[Path] = typer.Option(None, help="also write the calibration report (docs/calibration.md)"),
+    workers: int = typer.Option(2, min=1, max=8, help="worker processes"),
+) -> None:
+    """Re-fit the default population on the paper's baseline data (never runs 'proposed')."""
+    import json
+
+    from takeover.driver.commands import run_calibrate
+
+    res = run_calibrate(out, doc, workers, log=lambda m: typer.echo(m, err=True))
+    typer.echo(json.dumps(res))
 
 
 @app.command()
@@ -80,6 +108,19 @@ def reproduce(
     cfg = StudyConfig()
     res = run_study(cfg, out, jobs=jobs, quiet=quiet)
     print_summary(res.metrics, res.stats, res.counts, list(cfg.strategies), str(res.out))
+
+
+@app.command()
+def replay(
+    measurements: Path = typer.Argument(..., help="measurement CSV (Measurement fields, booleans 0/1)"),
+    strategy: str = typer.Option("automation", help="takeover strategy"),
+    out: Path = typer.Option(..., help="commands CSV to write"),
+    config: Optional[Path] = typer.Option(None, help="simulation config TOML (its [controller] section is used)"),
+) -> None:
+    """Run the live controller over a recorded measurement stream; write one command row per step."""
+    from takeover.io.replay import run_replay
+
+    typer.echo(run_replay(measurements, strategy, out, config))
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -169,10 +169,13 @@ def test_no_excitation_holds_estimate_and_flags():
     assert abs(identified / 5.0 - 1.0) < 0.05
     rng = np.random.default_rng(3)
     out = []
-    for n in range(500):  # constant torques, wheel at rest, noisy torque sensor
-        out.append(est.update(-0.5 + 0.02 * rng.normal(), 0.05, 0.0, 1.0, True))
-    settle = 100  # the excitation RMS (0.3 s window) needs ~1.6 s to fall 180-fold
+    for n in range(500):  # probe off: constant torques, the wheel comes to rest; noisy torque sensor
+        t_h = plant.step(1.0, hands)
+        s = plant.state
+        out.append(est.update(t_h + 0.02 * rng.normal(), s.sw_angle_rad, s.sw_rate_rad_s, 1.0, True))
+    settle = 150  # the excitation RMS (0.3 s window) needs ~2 s to fall below the threshold
     held = out[settle].k_Nm_rad
+    assert abs(s.sw_rate_rad_s) < 1e-6
     assert all(e.poor_excitation and not e.valid for e in out[settle:])
     assert all(e.k_Nm_rad == held for e in out[settle:])
     assert abs(held / identified - 1.0) < 0.02

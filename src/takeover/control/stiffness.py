@@ -24,26 +24,36 @@ as ``K = (beta_1 + g K_sw) / (1 - g)``.
 Estimator
 ---------
 All four signals pass through the same high-pass filter (Butterworth, cascaded
-biquads), which removes the slow voluntary part ``V`` while leaving the relation
-intact (a linear filter commutes with constant coefficients). Exponentially
-forgotten least squares in information form, ``R <- lam R + phi phi^T +
-(1 - lam) R_0`` and ``r <- lam r + phi y + (1 - lam) R_0 beta_0``, solved as a 3x3
-system each sample; the ``R_0`` term is a weak prior (``k_initial``, ``b_prior``,
-``j_prior``) that keeps ``R`` well conditioned in unexcited directions. Updates
-are frozen while the filtered wheel-angle RMS is below
-``min_angle_rms_rad`` (no excitation: the estimate is held and flagged). At
-hands-on the filters restart from the current values and the least squares from
-the prior. ``valid`` needs recent updates and a standard error of K, from the
-residual variance and ``R``, below ``max_rel_std`` of the estimate.
+biquads, 1.3 Hz), which removes most of the slow voluntary part ``V`` while
+leaving the relation intact (a linear filter commutes with constant
+coefficients). What ``V`` leaves above the corner is correlated with the wheel
+motion it causes, which would bias plain least squares towards ``-K_sw``; so the
+estimate is an instrumental-variable least squares: the instruments are the
+high-passed angle and rate of a nominal wheel+arms model driven by ``T_ext``
+alone, which are uncorrelated with ``V``. Exponentially forgotten sums in
+information form, ``R <- lam R + z phi^T + (1 - lam) R_0`` and ``r <- lam r + z y
++ (1 - lam) R_0 beta_0``, solved as a 3x3 system each sample; the ``R_0`` term is
+a weak prior (``k_initial``, ``b_prior``, ``j_prior``) that keeps ``R``
+invertible in unexcited directions. The forgetting scales with the recent
+instrument power, so fading excitation cannot drift the estimate, and updates
+freeze while the instrument RMS is below ``min_angle_rms_rad`` (poor
+excitation: the estimate is held and flagged). A burst of residual power
+(``change_ratio``) is read as a change of the arms: the past information is
+discounted and the filters restart, because a change of K at ``theta !=
+theta_eq`` steps the arm torque like a step of ``V``. At hands-on the filters
+restart from the current values and the least squares from the prior.
+``valid`` needs recent updates and a standard error of K (IV covariance from the
+residual variance) below ``max_rel_std`` of the estimate.
 
 Excitation
 ----------
 The signal that identifies K is the wheel motion caused by ``T_ext`` above the
 high-pass corner, relative to the torque-sensor noise: the standard error is about
-``sigma_TH (K + K_sw) / (A_rms sqrt(N))`` for an external-torque content ``A_rms``
-and ``N`` effective samples. The slow torques of lane keeping (< 1 Hz) are removed
-with ``V``; :func:`probe_torque` is a small multisine the haptic motor can add.
-The hot path is pure-float arithmetic (no arrays).
+``sigma_TH (K + K_sw) / (theta_rms sqrt(N))`` for an exogenous wheel motion
+``theta_rms`` and ``N`` effective samples, so a small K next to ``K_sw = 12`` is
+hard. The slow torques of lane keeping (< 1 Hz) are removed with ``V``;
+:func:`probe_torque` is a multisine the haptic motor can add (deviation E1).
+The hot path is pure-float arithmetic (no arrays), ~20 us per update.
 """
 
 from __future__ import annotations
@@ -84,6 +94,9 @@ class StiffnessEstimatorParams(BaseModel):
     )
     min_angle_rms_rad: float = Field(
         1.5e-3, gt=0, description="filtered wheel-angle RMS below which updates freeze (poor excitation) [rad]"
+    )
+    full_forgetting_rms_rad: float = Field(
+        6e-3, gt=0, description="instrument RMS above which the full forgetting applies; less forgets less [rad]"
     )
     excitation_window_s: float = Field(0.3, gt=0, description="time constant of the excitation RMS [s]")
     max_rel_std: float = Field(0.1, gt=0, description="valid only if std(K)/K is below this [-]")
@@ -255,6 +268,7 @@ class StiffnessEstimator:
         self._S = list(self._R)  # sum of z z^T, for the standard error
         self._beta = list(b0)
         self._ex_ms = 0.0
+        self._ex_fast = 0.0
         self._res_ms = 0.0
         self._res_fast = 0.0
         self._n_upd = 0
@@ -313,11 +327,16 @@ class StiffnessEstimator:
         z0, z1 = -f[4](self._aux_th), -f[5](self._aux_om)
         e = self._ex_a
         self._ex_ms = e * self._ex_ms + (1.0 - e) * z0 * z0
+        self._ex_fast = 0.7 * self._ex_fast + 0.3 * z0 * z0  # ~50 ms window, sets the forgetting
         poor = self._ex_ms < p.min_angle_rms_rad**2
         if not hands or poor:
             return self._estimate(poor=poor)
 
-        lam, lam1 = self._lam, 1.0 - self._lam
+        # forget only as fast as new information arrives, so fading excitation cannot drift the estimate
+        # (full forgetting during the first memory length, so the hands-on transient is forgotten)
+        scale = 1.0 if self._n_upd * (1.0 - self._lam) < 1.0 else min(1.0, self._ex_fast / p.full_forgetting_rms_rad**2)
+        lam1 = (1.0 - self._lam) * scale
+        lam = 1.0 - lam1
         r0, b0 = self._r0, self._beta0
         beta = self._beta
         res = y - (beta[0] * x0 + beta[1] * x1 + beta[2] * x2)
@@ -371,11 +390,11 @@ class StiffnessEstimator:
         self._n_upd += 1
         self._res_ms = lam * self._res_ms + lam1 * res * res
         self._k = min(max(k, 0.0), p.k_max_Nm_rad)
-        self._k_std = self._std_k(sol)
+        self._k_std = self._std_k(sol, lam)
         self._since_update_s = 0.0
         return self._estimate(poor=False)
 
-    def _std_k(self, beta: list[float]) -> float:
+    def _std_k(self, beta: list[float], lam: float) -> float:
         """Standard error of K: ``sigma^2 dk^T R^-1 S R^-T dk`` (IV covariance, delta method)."""
         g = beta[2]
         dk = [1.0 / (1.0 - g), 0.0, (self._ksw + beta[0]) / (1.0 - g) ** 2]
@@ -388,7 +407,7 @@ class StiffnessEstimator:
             + 2.0 * (S[1] * w[0] * w[1] + S[2] * w[0] * w[2] + S[5] * w[1] * w[2])
         )
         # exponentially weighted sums: Var = sigma^2 R^-1 (sum lam^2(k-i) z z^T) R^-T ~ S / (1 + lam)
-        v = self._res_ms * q / (1.0 + self._lam)
+        v = self._res_ms * q / (1.0 + lam)
         return math.sqrt(v) if v >= 0.0 and math.isfinite(v) else math.inf
 
     def _estimate(self, poor: bool) -> StiffnessEstimate:

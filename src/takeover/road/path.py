@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -11,7 +12,7 @@ __all__ = ["Segment", "ReferencePath", "Projection", "build_centerline", "wrap_a
 
 def wrap_angle(a: float) -> float:
     """Wrap an angle to [-pi, pi)."""
-    return (a + np.pi) % (2.0 * np.pi) - np.pi
+    return (a + math.pi) % (2.0 * math.pi) - math.pi
 
 
 @dataclass(frozen=True)
@@ -81,33 +82,41 @@ class ReferencePath:
         """Forget the projection hint (start searching from the path start)."""
         self._last = 0
 
-    def project(self, x: float, y: float, psi: float, window: int = 400) -> Projection:
-        """Project a pose on the path, searching near the previous projection."""
+    def project(self, x: float, y: float, psi: float, window: int = 8) -> Projection:
+        """Project a pose on the path, searching near the previous projection.
+
+        The search window around the last match grows geometrically while the
+        nearest sample sits on its edge, so jumps are still found.
+        """
         n = len(self.s)
-        lo = max(self._last - window, 0)
-        hi = min(self._last + window, n)
-        dx = self.x[lo:hi] - x
-        dy = self.y[lo:hi] - y
-        i = lo + int(np.argmin(dx * dx + dy * dy))
-        if i in (lo, hi - 1) and (lo > 0 or hi < n):  # left the window: global search
-            d2 = (self.x - x) ** 2 + (self.y - y) ** 2
-            i = int(np.argmin(d2))
+        px_all, py_all = self.x, self.y
+        w = window
+        while True:
+            lo = max(self._last - w, 0)
+            hi = min(self._last + w + 1, n)
+            dx = px_all[lo:hi] - x
+            dy = py_all[lo:hi] - y
+            i = lo + int(np.argmin(dx * dx + dy * dy))
+            at_edge = (i == lo and lo > 0) or (i == hi - 1 and hi < n)
+            if not at_edge or (lo == 0 and hi == n):
+                break
+            w *= 4
         self._last = i
-        j = min(max(i, 0), n - 2)
-        # refine on segment j..j+1 (or j-1..j)
+        j = min(i, n - 2)
         if i > 0:
-            tx, ty = self.x[i] - self.x[i - 1], self.y[i] - self.y[i - 1]
-            proj = ((x - self.x[i]) * tx + (y - self.y[i]) * ty) / (tx * tx + ty * ty)
-            j = i - 1 if proj < 0 else min(i, n - 2)
-        ax, ay = self.x[j], self.y[j]
-        tx, ty = self.x[j + 1] - ax, self.y[j + 1] - ay
-        L2 = tx * tx + ty * ty
-        f = min(max(((x - ax) * tx + (y - ay) * ty) / L2, 0.0), 1.0)
-        st = self.s[j] + f * (self.s[j + 1] - self.s[j])
-        px, py = ax + f * tx, ay + f * ty
+            tx, ty = px_all[i] - px_all[i - 1], py_all[i] - py_all[i - 1]
+            if (x - px_all[i]) * tx + (y - py_all[i]) * ty < 0:
+                j = i - 1
+        ax, ay = px_all[j], py_all[j]
+        tx, ty = px_all[j + 1] - ax, py_all[j + 1] - ay
+        f = ((x - ax) * tx + (y - ay) * ty) / (tx * tx + ty * ty)
+        f = 0.0 if f < 0.0 else 1.0 if f > 1.0 else f
+        s0, s1 = self.s[j], self.s[j + 1]
+        st = s0 + f * (s1 - s0)
+        qx, qy = ax + f * tx, ay + f * ty
         psi_r = self.psi[j] + f * (self.psi[j + 1] - self.psi[j])
         k = self.kappa[j] + f * (self.kappa[j + 1] - self.kappa[j])
-        e_y = -(x - px) * np.sin(psi_r) + (y - py) * np.cos(psi_r)
+        e_y = -(x - qx) * math.sin(psi_r) + (y - qy) * math.cos(psi_r)
         return Projection(j, float(st), float(e_y), float(wrap_angle(psi - psi_r)), float(k))
 
     def curvature_at(self, stations: np.ndarray) -> np.ndarray:

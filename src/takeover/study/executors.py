@@ -57,12 +57,12 @@ def _dask_client(scheduler: str | None, jobs: int, processes: bool):
         raise ConfigError("executor: 'dask' needs the optional extra: pip install 'takeover[dask]'") from None
     if scheduler:
         try:
-            return Client(scheduler, timeout="5s", set_as_default=False), None
+            return Client(scheduler, timeout="5s"), None
         except (OSError, TimeoutError, ValueError) as e:
             raise ConfigError(f"scheduler: cannot reach dask scheduler at {scheduler!r} ({type(e).__name__})") from None
     cluster = LocalCluster(n_workers=jobs, threads_per_worker=1, processes=processes,
                            dashboard_address=None, silence_logs=40)
-    return Client(cluster, set_as_default=False), cluster
+    return Client(cluster), cluster
 
 
 def _dask(specs: list[TrialSpec], cfg_json: str, population, jobs: int, on_result: OnResult,

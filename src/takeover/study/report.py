@@ -161,10 +161,10 @@ def write_report(store: StudyDir, cfg: StudyConfig, df: pd.DataFrame, st: pd.Dat
         if kind in ("h1", "h2", "h3"):
             level = int(kind[1])
             md.append("#" * level + " " + str(val))
-            body.append(f"<{kind}>{html.escape(str(val))}</{kind}>")
+            body.append(f"<{kind}>{html.escape(str(val), quote=False)}</{kind}>")
         elif kind == "p":
             md.append(str(val))
-            body.append(f"<p>{html.escape(str(val))}</p>")
+            body.append(f"<p>{html.escape(str(val), quote=False)}</p>")
         elif kind == "table":
             md.append(_md_table(val))
             body.append(val.to_html(index=False, border=0, classes="t", na_rep="n/a"))

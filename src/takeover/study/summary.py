@@ -5,9 +5,16 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from takeover.study.paper import TABLE_LABELS, TABLE_METRICS, paper_aggregate
+from takeover.study.paper import TABLE_METRICS, paper_aggregate
 
-__all__ = ["summary_rows", "print_summary"]
+__all__ = ["SHORT_LABELS", "summary_rows", "print_summary"]
+
+#: Compact metric names for the terminal.
+SHORT_LABELS = {
+    "takeover_time_s": "takeover s", "torque_mean_Nm": "T_H mean Nm", "torque_sd_Nm": "T_H SD Nm",
+    "sw_angle_mean_deg": "angle mean deg", "sw_angle_sd_deg": "angle SD deg",
+    "yaw_rate_mean_deg_s": "yaw mean deg/s", "yaw_rate_sd_deg_s": "yaw SD deg/s",
+}
 
 
 def summary_rows(df: pd.DataFrame, st: pd.DataFrame, strategies: list[str]) -> list[list[str]]:
@@ -30,7 +37,7 @@ def summary_rows(df: pd.DataFrame, st: pd.DataFrame, strategies: list[str]) -> l
                        & (st["strategy_b"] == strategies[1])]
                 if len(r) and np.isfinite(r["p"].iloc[0]):
                     p = f"{r['p'].iloc[0]:.2g}" + (" *" if bool(r["significant"].iloc[0]) else "")
-            rows.append([str(task), TABLE_LABELS[m], paper, *cells, p])
+            rows.append([str(task), SHORT_LABELS[m], paper, *cells, p])
     return rows
 
 
@@ -40,13 +47,13 @@ def print_summary(df: pd.DataFrame, st: pd.DataFrame, counts: pd.DataFrame, stra
     from rich.console import Console
     from rich.table import Table
 
-    table = Table(title="mean ± SD across participants (* p < 0.01, paired t-test)", show_lines=False)
-    for c in ["task", "metric", "paper baseline", *[f"sim {s}" for s in strategies],
-              f"p ({strategies[0]} vs {strategies[1]})" if len(strategies) > 1 else "p"]:
-        table.add_column(c, justify="left" if c in ("task", "metric") else "right")
+    table = Table(title="mean ± SD across participants; p: paired t-test, * p < 0.01",
+                  padding=(0, 1), pad_edge=False)
+    for c in ["task", "metric", "paper baseline", *[f"sim {s}" for s in strategies], "p"]:
+        table.add_column(c, justify="left" if c in ("task", "metric") else "right", no_wrap=True)
     for row in summary_rows(df, st, strategies):
         table.add_row(*row)
-    con = Console()
+    con = Console(width=max(Console().width, 100))
     con.print(table)
     done = ", ".join(f"{r.task}/{r.strategy} {r.completed}/{r.trials}" for r in counts.itertuples())
     deps = int(counts["lane_departures"].sum())

@@ -64,6 +64,10 @@ class Strategy:
 
     @staticmethod
     def automation(ctx: StepContext, out: Decision) -> None:
-        """The automation drives alone: no authority, no haptics; ``T_A`` compensates ``T_H`` (eq. 3)."""
+        """The automation drives alone: no authority, no haptics; ``T_A`` compensates ``T_H`` (eq. 3).
+
+        Only with hands on: with hands off the torque sensor reads its own noise,
+        and compensating it would inject that noise into the steering.
+        """
         out.alpha_ref, out.phase, out.torque_haptic_Nm = 0.0, 0, 0.0
-        out.torque_automation_Nm, out.split, out.rate_bounded = ctx.torque_ref_Nm, True, False
+        out.torque_automation_Nm, out.split, out.rate_bounded = ctx.torque_ref_Nm, ctx.hands_on, False

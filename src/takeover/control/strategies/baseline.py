@@ -8,7 +8,8 @@ clamped at zero. No haptic torque.
 *Intervene*: with the hands on (debounced), either ``|T_H| >=
 intervene_torque_Nm`` for ``intervene_hold_s``, or the wheel angle has moved
 ``intervene_angle_rad`` (2 deg, the criterion of the paper's ref. 13) from
-where it was when the hands came on. Letting go re-engages the automation and
+where it was when the hands came on, or the hands have been on for
+``intervene_hands_s`` (a straight road needs no torque). Letting go re-engages the automation and
 re-arms the detection.
 """
 
@@ -29,6 +30,7 @@ class BaselineParams(BaseModel):
     intervene_torque_Nm: float = Field(0.5, gt=0, le=10, description="|T_H| at or above this counts as intervening [N m]")
     intervene_hold_s: float = Field(0.1, ge=0, le=2, description="... when held this long [s]")
     intervene_angle_rad: float = Field(0.0349, gt=0, le=1, description="or a wheel-angle change this large since hands-on [rad] (2 deg)")
+    intervene_hands_s: float = Field(1.0, gt=0, le=30, description="or the hands on the wheel this long [s]")
 
 
 class BaselineStrategy(Strategy):
@@ -40,6 +42,7 @@ class BaselineStrategy(Strategy):
         self.params = config.baseline if config is not None else BaselineParams()
         self._dt = config.control_period_s if config is not None else 0.02
         self._hold_steps = max(int(round(self.params.intervene_hold_s / self._dt)), 1)
+        self._hands_steps = max(int(round(self.params.intervene_hands_s / self._dt)), 1)
         self.reset()
 
     def reset(self) -> None:
@@ -48,13 +51,15 @@ class BaselineStrategy(Strategy):
         self.torque_at_t1_Nm = 0.0
         self._angle_at_hands = None
         self._torque_steps = 0
+        self._hands_count = 0
 
     def _intervenes(self, ctx: StepContext) -> bool:
         p = self.params
         if self._angle_at_hands is None:
             self._angle_at_hands = ctx.sw_angle_rad
+        self._hands_count += 1
         self._torque_steps = self._torque_steps + 1 if abs(ctx.torque_driver_Nm) >= p.intervene_torque_Nm else 0
-        return (self._torque_steps >= self._hold_steps
+        return (self._torque_steps >= self._hold_steps or self._hands_count >= self._hands_steps
                 or abs(ctx.sw_angle_rad - self._angle_at_hands) >= p.intervene_angle_rad)
 
     def step(self, ctx: StepContext, out: Decision) -> None:
@@ -67,7 +72,7 @@ class BaselineStrategy(Strategy):
                 self.automation(ctx, out)
                 return
             self.intervened, self.fade_steps = True, 0
-            self.torque_at_t1_Nm = ctx.torque_ref_Nm  # what the autopilot applies at t1
+            self.torque_at_t1_Nm = ctx.prev_automation_Nm  # what the autopilot applied up to t1
         else:
             self.fade_steps += 1
         t0 = self.torque_at_t1_Nm

@@ -1,0 +1,77 @@
+"""Latency of the full ``TakeoverController.step``, per strategy and phase.
+
+A closed-loop trial (simulated driver) is recorded once; its measurement
+stream is then replayed into fresh controllers, timing every call and
+bucketing it by the phase of the command it returned. Replaying the same
+stream reproduces the same controller states, so phase-1 and phase-2 calls
+are timed in the states a real takeover visits.
+"""
+
+from __future__ import annotations
+
+import copy
+
+import numpy as np
+
+from takeover.bench.timing import Stopwatch
+from takeover.control.controller import TakeoverController
+from takeover.control.types import Measurement
+
+__all__ = ["record_measurements", "bench_controller_step"]
+
+
+class _Recorder(TakeoverController):
+    def __init__(self, *a, **kw):
+        super().__init__(*a, **kw)
+        self.log: list[Measurement] = []
+
+    def step(self, m: Measurement):
+        self.log.append(copy.copy(m))
+        return super().step(m)
+
+
+def record_measurements(strategy: str, task: str = "A", participant: int = 1, seed: int = 0,
+                        until_s: float | None = None) -> list[Measurement]:
+    """Measurement stream of one simulated trial (copies, in order)."""
+    from takeover.driver.population import Population
+    from takeover.road.library import load_scenario
+    from takeover.sim.config import SimConfig
+    from takeover.sim.simulator import simulate
+
+    sc = load_scenario(task)
+    cfg = SimConfig()
+    rec = _Recorder(cfg.controller.model_copy(update={"nominal_speed_m_s": sc.speed_m_s}), strategy)
+    driver = Population(max(participant, 2), 0).make_driver(participant)
+    simulate(sc, strategy, driver=driver, seed=seed, config=cfg, duration_s=until_s, controller=rec)
+    return rec.log
+
+
+def _label(strategy: str, cmd) -> str:
+    if strategy == "proposed":
+        return {0: "phase0", 1: "phase1", 2: "phase2"}[int(cmd.phase)]
+    return "takeover" if cmd.alpha_ref > 0 else "automation"
+
+
+def bench_controller_step(strategy: str, n_per_bucket: int = 100_000, max_replays: int = 2000) -> dict:
+    """Median/p99/max step time [us] per bucket (phase for ``proposed``)."""
+    stream = record_measurements(strategy, until_s=None)
+    ctrl = TakeoverController(strategy=strategy)
+    watches: dict[str, Stopwatch] = {}
+    import time
+
+    for _ in range(max_replays):
+        ctrl.reset()
+        for m in stream:
+            t0 = time.perf_counter_ns()
+            cmd = ctrl.step(m)
+            dt = time.perf_counter_ns() - t0
+            lab = _label(strategy, cmd)
+            w = watches.get(lab)
+            if w is None:
+                w = watches[lab] = Stopwatch(n_per_bucket)
+            if not w.full:
+                w.samples[w.i] = dt
+                w.i += 1
+        if all(w.full for w in watches.values()) and len(watches) >= (3 if strategy == "proposed" else 1):
+            break
+    return {lab: w.summary() for lab, w in sorted(watches.items())}

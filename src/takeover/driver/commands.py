@@ -1,0 +1,66 @@
+"""Library side of ``takeover participants`` and ``takeover calibrate``."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from takeover.errors import ConfigError
+
+__all__ = ["participants_table", "run_calibrate", "default_population_path", "driver_for_participant"]
+
+_COLUMNS = (
+    ("participant", "id", "{:d}"), ("eyes_on_road_s", "eyes[s]", "{:.2f}"), ("hands_on_s", "hands[s]", "{:.2f}"),
+    ("awareness_tau_s", "aware_tau[s]", "{:.2f}"), ("stiffness_relaxed_Nm_rad", "K_rel", "{:.2f}"),
+    ("stiffness_active_Nm_rad", "K_act", "{:.2f}"), ("stiffness_tau_s", "K_tau[s]", "{:.2f}"),
+    ("delay_s", "delay[s]", "{:.3f}"), ("overcorrection", "overcorr", "{:.2f}"),
+    ("compliance", "compl", "{:.2f}"), ("haptic_gain", "lambda", "{:.2f}"), ("haptic_tau_s", "tau_H[s]", "{:.2f}"),
+)
+
+
+def default_population_path() -> Path:
+    """Where the package keeps its calibrated population."""
+    import takeover.data
+
+    return Path(takeover.data.__file__).parent / "population.json"
+
+
+def participants_table(n: int, seed: int | None = None, out: Path | None = None) -> str:
+    """The population as a fixed-width table; optionally saved as JSON."""
+    from takeover.driver.population import DEFAULT_SEED, Population
+
+    if n < 1 or n > 10000:
+        raise ConfigError(f"n: must be in 1..10000; got {n}")
+    pop = Population(n, DEFAULT_SEED if seed is None else seed)
+    if out is not None:
+        pop.save(out)
+    widths = [max(len(h), 6) for _, h, _ in _COLUMNS]
+    lines = ["  ".join(h.rjust(w) for (_, h, _), w in zip(_COLUMNS, widths))]
+    for r in pop.to_records():
+        lines.append("  ".join(fmt.format(r[k]).rjust(w) for (k, _, fmt), w in zip(_COLUMNS, widths)))
+    return "\n".join(lines)
+
+
+def driver_for_participant(participant: int | None, n: int = 26, seed: int | None = None):
+    """A :class:`HumanDriver` for a participant of the default population, or None."""
+    if participant is None:
+        return None
+    from takeover.driver.population import DEFAULT_SEED, Population
+
+    return Population(max(n, participant) if participant >= 1 else n, DEFAULT_SEED if seed is None else seed).make_driver(participant)
+
+
+def run_calibrate(out: Path | None, doc: Path | None, workers: int = 2, log=None) -> dict:
+    """Re-run the calibration from the shipped CSV; write the population file and the report."""
+    from takeover.driver.calibration import CalibrationConfig, calibrate
+    from takeover.driver.calibration_report import acceptance, write_calibration_doc, write_population_file
+
+    cfg = CalibrationConfig(workers=workers)
+    out = out or default_population_path()
+    for p, field in ((out, "out"), (doc, "doc")):
+        if p is not None and not Path(p).parent.is_dir():
+            raise ConfigError(f"{field}: directory does not exist: {Path(p).parent}")
+    res = calibrate(cfg, log=log)
+    write_population_file(out, res, cfg)
+    if doc is not None:
+        write_calibration_doc(doc, res, cfg)
+    return {"hyper": res.hyper, "objective": res.objective, "acceptance": acceptance(res.summary)}

@@ -1,0 +1,161 @@
+"""Replay a recorded measurement stream through the live controller.
+
+Input CSV: a header, then one row per control period. Columns are the
+:class:`~takeover.control.types.Measurement` fields; booleans are written 0/1.
+The road ahead is either one ``curvature_1_m`` column (a single value) or
+preview columns ``curvature_1_m_0 .. curvature_1_m_K`` (samples at the
+controller's ``preview_times_s``; fewer than needed are padded with the last).
+
+A malformed file (missing, unknown or duplicated column, ragged row) is an
+:class:`~takeover.errors.InputFileError` naming the row and column, and no
+output is written. Values that are empty, non-numeric or out of range are
+sensor faults: they reach the controller as NaN and its safety logic.
+
+Output CSV: ``t_s``, the command fields (booleans 0/1, ``phase`` and
+``ability`` as integers) and ``status`` (``ok`` or codes joined by ``|``).
+"""
+
+from __future__ import annotations
+
+import csv
+import math
+import re
+from pathlib import Path
+
+from takeover.control.controller import TakeoverController
+from takeover.control.types import COMMAND_FIELDS, MEASUREMENT_FIELDS, Command, Measurement
+from takeover.errors import ConfigError, InputFileError
+from takeover.io.files import atomic_write_text
+
+__all__ = ["read_measurements", "replay", "run_replay", "format_command", "OUTPUT_COLUMNS"]
+
+OUTPUT_COLUMNS = ("t_s",) + COMMAND_FIELDS
+_BOOL_OUT = {"takeover_complete"}
+_PREVIEW = re.compile(r"^curvature_1_m_(\d+)$")
+_SCALAR_FIELDS = tuple(f for f in MEASUREMENT_FIELDS if f != "curvature_1_m")
+
+
+def _number(text: str) -> float:
+    try:
+        return float(text)
+    except ValueError:
+        return math.nan
+
+
+def _parse_header(header: list[str], where: str) -> tuple[dict[str, int], list[int]]:
+    cols: dict[str, int] = {}
+    preview: dict[int, int] = {}
+    for j, raw in enumerate(header):
+        name = raw.strip()
+        m = _PREVIEW.match(name)
+        if name in cols or (m and int(m.group(1)) in preview):
+            raise InputFileError(f"{where}: row 1, column {j + 1}: duplicate column {name!r}")
+        if m:
+            preview[int(m.group(1))] = j
+        elif name in MEASUREMENT_FIELDS:
+            cols[name] = j
+        else:
+            raise InputFileError(f"{where}: row 1, column {j + 1}: unknown column {name!r} "
+                                 f"(expected the Measurement fields)")
+    for f in _SCALAR_FIELDS:
+        if f not in cols:
+            raise InputFileError(f"{where}: row 1: missing column {f!r}")
+    if "curvature_1_m" in cols and preview:
+        raise InputFileError(f"{where}: row 1: give either 'curvature_1_m' or 'curvature_1_m_0..K', not both")
+    if "curvature_1_m" not in cols and not preview:
+        raise InputFileError(f"{where}: row 1: missing column 'curvature_1_m' (or 'curvature_1_m_0..K')")
+    if preview and sorted(preview) != list(range(len(preview))):
+        missing = next(i for i in range(len(preview) + 1) if i not in preview)
+        raise InputFileError(f"{where}: row 1: missing column 'curvature_1_m_{missing}'")
+    return cols, [preview[i] for i in range(len(preview))]
+
+
+def read_measurements(path: str | Path):
+    """Yield :class:`Measurement` objects row by row (streaming).
+
+    Raises :class:`InputFileError` for a malformed file; bad values become NaN.
+    """
+    p = Path(path)
+    where = str(p)
+    if not p.is_file():
+        raise InputFileError(f"{where}: file not found")
+    try:
+        f = p.open(newline="")
+    except OSError as e:
+        raise InputFileError(f"{where}: cannot open ({e.strerror or e})") from None
+    with f:
+        reader = csv.reader(f)
+        try:
+            header = next(reader)
+        except StopIteration:
+            raise InputFileError(f"{where}: row 1: empty file (no header)") from None
+        except (csv.Error, UnicodeDecodeError) as e:
+            raise InputFileError(f"{where}: row 1: not CSV ({e})") from None
+        cols, prev_idx = _parse_header(header, where)
+        n = len(header)
+        scalar = [(name, cols[name]) for name in _SCALAR_FIELDS]
+        kcol = cols.get("curvature_1_m")
+        row_no = 1
+        while True:
+            try:
+                row = next(reader)
+            except StopIteration:
+                return
+            except (csv.Error, UnicodeDecodeError) as e:
+                raise InputFileError(f"{where}: row {row_no + 1}: not CSV ({e})") from None
+            row_no += 1
+            if not row:
+                continue
+            if len(row) != n:
+                col = min(len(row), n) + 1
+                raise InputFileError(f"{where}: row {row_no}, column {col}: expected {n} fields, got {len(row)}")
+            vals = {name: _number(row[j]) for name, j in scalar}
+            kappa = _number(row[kcol]) if kcol is not None else [_number(row[j]) for j in prev_idx]
+            yield Measurement(curvature_1_m=kappa, **vals)
+
+
+def format_command(cmd: Command) -> list[str]:
+    """One output row."""
+    out = [repr(float(cmd.t_s))]
+    for f in COMMAND_FIELDS:
+        v = getattr(cmd, f)
+        if f == "status":
+            out.append(cmd.status_text)
+        elif f in _BOOL_OUT:
+            out.append("1" if v else "0")
+        elif f in ("phase", "ability"):
+            out.append(str(int(v)))
+        else:
+            out.append(repr(float(v)))
+    return out
+
+
+def replay(measurements: str | Path, out: str | Path, controller: TakeoverController) -> int:
+    """Run ``controller`` over the file; write the commands atomically. Returns the row count."""
+    import io
+
+    out = Path(out)
+    if not out.parent.is_dir():
+        raise ConfigError(f"out: directory does not exist: {str(out.parent)!r}")
+    buf = io.StringIO()
+    w = csv.writer(buf, lineterminator="\n")
+    w.writerow(OUTPUT_COLUMNS)
+    controller.reset()
+    n = 0
+    for m in read_measurements(measurements):
+        w.writerow(format_command(controller.step(m)))
+        n += 1
+    atomic_write_text(out, buf.getvalue())
+    return n
+
+
+def run_replay(measurements: str | Path, strategy: str, out: str | Path, config: str | Path | None = None) -> str:
+    """``takeover replay``: validate the strategy and config, replay, write. Returns a summary line."""
+    from takeover.io.config import load_toml_model
+    from takeover.sim.config import SimConfig
+    from takeover.sim.run import resolve_strategy
+
+    strategy = resolve_strategy(strategy)
+    cfg = load_toml_model(SimConfig, config)
+    n = replay(measurements, out, TakeoverController(cfg.controller, strategy))
+    return f"replayed {n} rows with strategy {strategy} -> {out}"

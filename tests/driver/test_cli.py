@@ -1,0 +1,48 @@
+"""`takeover participants`, `takeover simulate --participant`, `takeover calibrate` errors."""
+
+from __future__ import annotations
+
+import json
+
+from takeover.cli import main
+from takeover.driver.population import Population
+
+
+def test_participants_table(capsys):
+    assert main(["participants", "--n", "3", "--seed", "5"]) == 0
+    lines = capsys.readouterr().out.strip().splitlines()
+    assert len(lines) == 4 and lines[0].split()[0] == "id"
+    assert [ln.split()[0] for ln in lines[1:]] == ["1", "2", "3"]
+    assert float(lines[2].split()[2]) == round(Population(3, seed=5)[2].hands_on_s, 2)
+
+
+def test_participants_saves_json(tmp_path, capsys):
+    assert main(["participants", "--n", "2", "--out", str(tmp_path / "p.json")]) == 0
+    assert len(json.loads((tmp_path / "p.json").read_text())["participants"]) == 2
+
+
+def test_participants_bad_n(capsys):
+    assert main(["participants", "--n", "0"]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("error: n:") and "Traceback" not in err
+
+
+def test_simulate_with_participant(tmp_path, capsys):
+    out = tmp_path / "run"
+    rc = main(["simulate", "--task", "A", "--strategy", "baseline", "--participant", "3", "--out", str(out),
+               "--duration", "16"])
+    assert rc == 0
+    m = json.loads((out / "metrics.json").read_text())
+    hands = Population(26)[3].hands_on_s
+    assert m["participant"] == 3 and m["completed"] and hands < m["takeover_time_s"] < 14.0
+
+
+def test_simulate_bad_participant(tmp_path, capsys):
+    assert main(["simulate", "--task", "A", "--strategy", "baseline", "--participant", "0",
+                 "--out", str(tmp_path / "r")]) == 2
+    assert "participant" in capsys.readouterr().err
+
+
+def test_calibrate_bad_out_dir(tmp_path, capsys):
+    assert main(["calibrate", "--out", str(tmp_path / "no" / "such" / "p.json")]) == 2
+    assert "out: directory does not exist" in capsys.readouterr().err

@@ -1,0 +1,19 @@
+"""A settled driver alone keeps the lane."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from takeover.driver.human import HumanDriver
+from takeover.driver.params import DriverParams
+from takeover.sim.simulator import simulate
+
+
+def test_settled_driver_alone_keeps_lane_on_task_a(task_a):
+    tr = simulate(task_a, "immediate", driver=HumanDriver(DriverParams(), settled=True), seed=3)
+    c = tr.columns
+    after = c["t_s"] >= task_a.tor_time_s
+    assert np.all(np.abs(c["torque_automation_Nm"][after][50:]) < 1e-9)  # the driver is alone
+    assert np.max(np.abs(c["lateral_error_m"])) < 0.3
+    # and it does hold the curve's steady torque itself
+    assert abs(np.mean(c["torque_driver_Nm"][-200:]) - 3.2) < 0.3

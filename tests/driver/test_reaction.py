@@ -1,0 +1,52 @@
+"""Reaction-time sampling and awareness."""
+
+from __future__ import annotations
+
+import numpy as np
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from takeover.driver.attention import awareness, sample_reaction_times
+from takeover.driver.distributions import LogNormal
+from takeover.driver.population import Population
+from takeover.driver.spec import PopulationSpec
+
+_Z = np.random.default_rng(12345).standard_normal(200_000)
+
+
+@settings(max_examples=25, deadline=None)
+@given(mean=st.floats(0.5, 8.0), cv=st.floats(0.05, 0.6))
+def test_lognormal_reproduces_configured_moments(mean, cv):
+    d = LogNormal(mean=mean, sd=mean * cv)
+    x = np.array([d.from_z(z) for z in _Z[:40_000]])
+    assert abs(x.mean() / mean - 1.0) < 0.01
+    assert abs(x.std() / (mean * cv) - 1.0) < 0.05
+
+
+def test_population_reaction_times_have_the_spec_moments():
+    spec = PopulationSpec().model_copy(update={"hands_on_s": LogNormal(mean=3.5, sd=0.7, low=0.1, high=50)})
+    pop = Population(3000, seed=7, spec=spec)
+    h = np.array([p.hands_on_s for p in pop])
+    assert abs(h.mean() / 3.5 - 1.0) < 0.02
+    assert abs(h.std(ddof=1) / 0.7 - 1.0) < 0.06
+    eyes = np.array([p.eyes_on_road_s for p in pop])
+    assert np.all(eyes <= h)
+
+
+@settings(max_examples=50, deadline=None)
+@given(eyes=st.floats(0.0, 5.0), extra=st.floats(0.0, 5.0), jitter=st.floats(0.0, 1.0), seed=st.integers(0, 2**31))
+def test_hands_never_before_eyes(eyes, extra, jitter, seed):
+    rt = sample_reaction_times(eyes, eyes + extra, jitter, np.random.default_rng(seed))
+    assert rt.hands_on_s > rt.eyes_on_road_s >= 0.2
+
+
+def test_run_jitter_has_its_configured_sd():
+    rng = np.random.default_rng(3)
+    d = np.array([sample_reaction_times(2.0, 3.0, 0.25, rng).hands_on_s for _ in range(20_000)]) - 3.0
+    assert abs(d.mean()) < 0.01 and abs(d.std() / 0.25 - 1.0) < 0.03
+
+
+def test_awareness_recovers_monotonically_from_zero():
+    a = [awareness(t, 1.5) for t in np.linspace(-1, 10, 50)]
+    assert a[0] == 0.0 and np.all(np.diff(a) >= 0) and 0.99 < a[-1] < 1.0
+    assert abs(awareness(1.5, 1.5) - (1 - np.exp(-1))) < 1e-12
