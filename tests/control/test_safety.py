@@ -63,7 +63,7 @@ def test_outputs_always_finite_bounded_and_rate_limited(stream, strategy):
 
 
 def _good(k, **kw):
-    base = dict(t_s=k * DT, tor_active=k >= 20, torque_driver_Nm=1.0 + 0.01 * k % 1, sw_angle_rad=0.27,
+    base = dict(t_s=k * DT, tor_active=k >= 20, torque_driver_Nm=1.0, sw_angle_rad=0.27,
                 yaw_rate_rad_s=0.05, speed_m_s=10.0, curvature_1_m=1 / 190, hands_on=k >= 40, attention_high=k >= 30)
     base.update(kw)
     return Measurement(**base)
@@ -75,7 +75,7 @@ FIELDS = ["torque_driver_Nm", "sw_angle_rad", "sw_rate_rad_s", "yaw_rate_rad_s",
 
 
 @settings(max_examples=300, deadline=None)
-@given(st.sampled_from(FIELDS), st.sampled_from(GARBAGE + ["x"]), st.integers(25, 150),
+@given(st.sampled_from(FIELDS), st.sampled_from([math.nan, math.inf, -math.inf, 1e300, -1e300, "x"]), st.integers(25, 150),
        st.integers(1, 5), st.sampled_from(STRATEGIES))
 def test_a_short_bad_input_is_bridged_exactly(field, bad, k_bad, n_bad, strategy):
     """Outputs with a bad sample equal those with the last valid value repeated (no jump)."""

@@ -87,6 +87,7 @@ class GuidanceMPC:
         self._lb = np.full(N, -p.torque_max_Nm)
         self._ub = np.full(N, p.torque_max_Nm)
         self._f = np.zeros(N)
+        self._ft_tmp = np.zeros(N)
         self.reset()
 
     def reset(self) -> None:
@@ -118,7 +119,7 @@ class GuidanceMPC:
         hi0 = min(tmax, u_prev + self._first_rate)
         f = self._f
         np.multiply(self.Fx, torque_driver_Nm, out=f)
-        f += self.Ft * target_Nm
+        f += np.multiply(self.Ft, target_Nm, out=self._ft_tmp)
         lb, ub = self._lb, self._ub
         lb[0], ub[0] = lo0, hi0
         ok = math.isfinite(f.dot(f))

@@ -125,7 +125,7 @@ class InputGuard:
                     return False
                 k[:] = x
             else:
-                a = np.asarray(c, dtype=float).ravel()
+                a = c if type(c) is np.ndarray and c.shape == (n,) else np.asarray(c, dtype=float).ravel()
                 if a.size == 0:
                     return False
                 if a.size >= n:
@@ -133,7 +133,7 @@ class InputGuard:
                 else:
                     k[:a.size] = a
                     k[a.size:] = a[-1]
-                if not (np.all(k >= -lim) and np.all(k <= lim)):  # False for NaN
+                if not (float(np.abs(k).max()) <= lim):  # False for NaN
                     return False
         except (TypeError, ValueError, OverflowError):
             return False
@@ -193,7 +193,7 @@ class InputGuard:
             self._clean_steps += 1
             if self._clean_steps >= self.recover_steps:
                 self.safe_state = False
-        self.torque_ok = fresh and bad["torque_driver_Nm"] == 0
+        self.torque_ok = bad["torque_driver_Nm"] <= self.hold_steps and bad["t_s"] <= self.hold_steps
         if any_bad and worst <= self.hold_steps:
             codes.append("holding")
         if self.safe_state:

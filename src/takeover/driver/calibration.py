@@ -51,7 +51,7 @@ METRICS = ("takeover_time_s", "torque_mean_Nm", "torque_sd_Nm", "sw_angle_mean_d
            "yaw_rate_mean_deg_s", "yaw_rate_sd_deg_s")
 
 # objective weights on squared relative errors of across-participant statistics
-_W_TT_MEAN, _W_TT_SD, _W_SHAPE, _W_INCOMPLETE = 20.0, 2.0, 0.25, 1.0
+_W_TT_MEAN, _W_TT_SD, _W_SHAPE, _W_INCOMPLETE = 20.0, 2.0, 0.02, 1.0
 
 
 class CalibrationConfig(BaseModel):
@@ -63,10 +63,10 @@ class CalibrationConfig(BaseModel):
     tasks: tuple[str, ...] = Field(("A", "B"), min_length=1, description="tasks to fit")
     strategy: str = Field("baseline", description="strategy the paper's data were taken with")
     post_tor_s: float = Field(16.0, gt=2, le=60, description="simulated time after the TOR [s]")
-    awareness_grid_s: tuple[float, ...] = Field((1.2, 2.0), min_length=1, description="grid of awareness_tau means [s]")
-    overcorrection_grid: tuple[float, ...] = Field((1.3, 2.0), min_length=1, description="grid of over-correction means [-]")
-    start_hands_on_s: tuple[float, float] = Field((4.0, 0.6), description="Nelder-Mead start: hands-on mean, SD [s]")
-    max_evals: int = Field(10, ge=1, le=400, description="Nelder-Mead objective evaluations at most")
+    awareness_grid_s: tuple[float, ...] = Field((1.0, 2.0, 3.0), min_length=1, description="grid of awareness_tau means [s]")
+    overcorrection_grid: tuple[float, ...] = Field((2.0, 3.0, 4.0), min_length=1, description="grid of over-correction means [-]")
+    start_hands_on_s: tuple[float, float] = Field((5.0, 0.4), description="Nelder-Mead start: hands-on mean, SD [s]")
+    max_evals: int = Field(20, ge=1, le=400, description="Nelder-Mead objective evaluations at most")
     workers: int = Field(2, ge=1, le=8, description="worker processes (1 = in-process)")
 
     @field_validator("strategy")

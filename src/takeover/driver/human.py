@@ -78,13 +78,15 @@ class HumanDriver:
         if not self._grabbed:  # grab the wheel where it is
             self._grabbed = True
             self._steer.theta_d = obs.sw_angle_rad
-        theta_d = self._steer.step(1.0 + (p.overcorrection - 1.0) * (1.0 - a))
         th = t - t_hands
+        # steering quality recovers from the first feel of the wheel, not from the first glance
+        q = awareness(th, p.awareness_tau_s)
+        theta_d = self._steer.step(1.0 + (p.overcorrection - 1.0) * (1.0 - q))
         k = stiffness(th, p.stiffness_relaxed_Nm_rad, p.stiffness_active_Nm_rad, p.stiffness_tau_s)
         engage = 1.0 - math.exp(-th / p.stiffness_tau_s)
-        feel = self.feel_Nm_rad * (1.0 + p.feel_error * (1.0 - a))
+        feel = self.feel_Nm_rad * (1.0 + p.feel_error * (1.0 - q))
         phi = math.exp(-obs.dt_s / p.remnant_tau_s)
-        sd = p.remnant_Nm + p.remnant_unaware_Nm * (1.0 - a)
+        sd = p.remnant_Nm + p.remnant_unaware_Nm * (1.0 - q)
         self._remnant = phi * self._remnant + math.sqrt(1.0 - phi * phi) * sd * xi
         follow = engage * self._follow.step(obs.torque_haptic_Nm, obs.dt_s)
         t_act = engage * feel * theta_d + self._remnant + follow

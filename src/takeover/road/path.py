@@ -77,47 +77,53 @@ class ReferencePath:
         self.kappa = np.gradient(self.psi, self.s)
         self.length_m = float(self.s[-1])
         self._last = 0
+        self._xl = None  # list copies for fast scalar access in project()
 
     def reset(self) -> None:
         """Forget the projection hint (start searching from the path start)."""
         self._last = 0
 
-    def project(self, x: float, y: float, psi: float, window: int = 8) -> Projection:
-        """Project a pose on the path, searching near the previous projection.
+    def project(self, x: float, y: float, psi: float) -> Projection:
+        """Project a pose on the path, searching from the previous projection.
 
-        The search window around the last match grows geometrically while the
-        nearest sample sits on its edge, so jumps are still found.
+        Walks downhill in distance from the last match (the vehicle moves a few
+        samples per step); after a long walk it checks with a global search.
         """
-        n = len(self.s)
-        px_all, py_all = self.x, self.y
-        w = window
-        while True:
-            lo = max(self._last - w, 0)
-            hi = min(self._last + w + 1, n)
-            dx = px_all[lo:hi] - x
-            dy = py_all[lo:hi] - y
-            i = lo + int(np.argmin(dx * dx + dy * dy))
-            at_edge = (i == lo and lo > 0) or (i == hi - 1 and hi < n)
-            if not at_edge or (lo == 0 and hi == n):
+        if self._xl is None:
+            self._xl, self._yl = self.x.tolist(), self.y.tolist()
+            self._sl, self._psil, self._kl = self.s.tolist(), self.psi.tolist(), self.kappa.tolist()
+        xl, yl = self._xl, self._yl
+        n = len(xl)
+        i = self._last
+        d = (xl[i] - x) ** 2 + (yl[i] - y) ** 2
+        steps = 0
+        while i + 1 < n and steps < 200:
+            dn = (xl[i + 1] - x) ** 2 + (yl[i + 1] - y) ** 2
+            if dn >= d:
                 break
-            w *= 4
+            i, d, steps = i + 1, dn, steps + 1
+        while i > 0 and steps < 200:
+            dn = (xl[i - 1] - x) ** 2 + (yl[i - 1] - y) ** 2
+            if dn >= d:
+                break
+            i, d, steps = i - 1, dn, steps + 1
+        if steps >= 200:  # far from the last match: search everywhere
+            i = int(np.argmin((self.x - x) ** 2 + (self.y - y) ** 2))
         self._last = i
         j = min(i, n - 2)
-        if i > 0:
-            tx, ty = px_all[i] - px_all[i - 1], py_all[i] - py_all[i - 1]
-            if (x - px_all[i]) * tx + (y - py_all[i]) * ty < 0:
-                j = i - 1
-        ax, ay = px_all[j], py_all[j]
-        tx, ty = px_all[j + 1] - ax, py_all[j + 1] - ay
+        if i > 0 and (x - xl[i]) * (xl[i] - xl[i - 1]) + (y - yl[i]) * (yl[i] - yl[i - 1]) < 0:
+            j = i - 1
+        ax, ay = xl[j], yl[j]
+        tx, ty = xl[j + 1] - ax, yl[j + 1] - ay
         f = ((x - ax) * tx + (y - ay) * ty) / (tx * tx + ty * ty)
         f = 0.0 if f < 0.0 else 1.0 if f > 1.0 else f
-        s0, s1 = self.s[j], self.s[j + 1]
-        st = s0 + f * (s1 - s0)
+        sl, psil, kl = self._sl, self._psil, self._kl
+        st = sl[j] + f * (sl[j + 1] - sl[j])
         qx, qy = ax + f * tx, ay + f * ty
-        psi_r = self.psi[j] + f * (self.psi[j + 1] - self.psi[j])
-        k = self.kappa[j] + f * (self.kappa[j + 1] - self.kappa[j])
+        psi_r = psil[j] + f * (psil[j + 1] - psil[j])
+        k = kl[j] + f * (kl[j + 1] - kl[j])
         e_y = -(x - qx) * math.sin(psi_r) + (y - qy) * math.cos(psi_r)
-        return Projection(j, float(st), float(e_y), float(wrap_angle(psi - psi_r)), float(k))
+        return Projection(j, st, e_y, wrap_angle(psi - psi_r), k)
 
     def curvature_at(self, stations: np.ndarray) -> np.ndarray:
         """Curvature at arc lengths (clamped to the path ends)."""

@@ -68,7 +68,8 @@ class VehiclePlant:
         if n_sub < 2 or n_sub % 2:
             raise ValueError("n_sub must be even and >= 2")
         self.p, self.vx, self.dt, self.n_sub = p, float(vx), float(dt), n_sub
-        self._cache: dict[tuple[float, float, float], tuple[np.ndarray, np.ndarray, np.ndarray]] = {}
+        self._cache: dict[tuple[float, float, float], tuple[np.ndarray, np.ndarray]] = {}
+        self._zu = np.zeros(7)
         self._w = np.array([1.0, 4.0, 2.0, 4.0, 1.0]) if n_sub == 4 else self._simpson_weights(n_sub)
         self.state = PlantState()
         self.lateral_accel_m_s2 = 0.0
@@ -80,7 +81,7 @@ class VehiclePlant:
         w[1:-1:2], w[2:-1:2] = 4.0, 2.0
         return w
 
-    def _matrices(self, h: HandImpedance) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    def _matrices(self, h: HandImpedance) -> tuple[np.ndarray, np.ndarray]:
         key = (h.stiffness_Nm_rad, h.damping_Nms_rad, h.inertia_kgm2)
         hit = self._cache.get(key)
         if hit is not None:
@@ -100,10 +101,15 @@ class VehiclePlant:
         A[5, 5] = -(p.bsw_Nms_rad + key[1]) / inertia
         A[5, 6] = 1.0 / inertia
         E = expm(A * (self.dt / self.n_sub))
-        phi, gam = E[:6, :6].copy(), E[:6, 6].copy()
+        # stacked map from [z; u] to the states at every sub-step (rows 0..n_sub)
+        S = np.zeros((self.n_sub + 1, 7, 7))
+        S[0] = np.eye(7)
+        for i in range(self.n_sub):
+            S[i + 1] = E @ S[i]
+        stack = np.ascontiguousarray(S[:, :6, :].reshape(-1, 7))
         if len(self._cache) > 64:
             self._cache.clear()
-        self._cache[key] = (phi, gam, A[5].copy())
+        self._cache[key] = (stack, A[5].copy())
         return self._cache[key]
 
     def reset(self, state: PlantState) -> None:
@@ -119,23 +125,23 @@ class VehiclePlant:
         Returns the hand torque ``T_H`` at the end of the period [N m].
         """
         s = self.state
-        phi, gam, accel_row = self._matrices(hands)
+        stack, accel_row = self._matrices(hands)
         u = torque_ext_Nm + hands.torque_active_Nm + hands.stiffness_Nm_rad * hands.angle_eq_rad
-        z = np.array([s.y_m, s.vy_m_s, s.psi_rad, s.yaw_rate_rad_s, s.sw_angle_rad, s.sw_rate_rad_s])
-        n = self.n_sub
-        zs = np.empty((n + 1, 6))
-        zs[0] = z
-        for i in range(n):
-            z = phi @ z + gam * u
-            zs[i + 1] = z
+        zu = self._zu
+        zu[0], zu[1], zu[2], zu[3], zu[4], zu[5], zu[6] = (
+            s.y_m, s.vy_m_s, s.psi_rad, s.yaw_rate_rad_s, s.sw_angle_rad, s.sw_rate_rad_s, u)
+        zs = (stack @ zu).reshape(self.n_sub + 1, 6)
+        z = zs[-1]
         vy, psi = zs[:, 1], zs[:, 2]
         c, sn = np.cos(psi), np.sin(psi)
-        h3 = self.dt / n / 3.0
-        s.x_m += h3 * float(self._w @ (self.vx * c - vy * sn))
-        s.Y_m += h3 * float(self._w @ (self.vx * sn + vy * c))
+        h3 = self.dt / self.n_sub / 3.0
+        w = self._w
+        s.x_m += h3 * float(w @ (self.vx * c - vy * sn))
+        s.Y_m += h3 * float(w @ (self.vx * sn + vy * c))
         vy0 = s.vy_m_s
-        (s.y_m, s.vy_m_s, s.psi_rad, s.yaw_rate_rad_s, s.sw_angle_rad, s.sw_rate_rad_s) = (float(v) for v in z)
+        (s.y_m, s.vy_m_s, s.psi_rad, s.yaw_rate_rad_s, s.sw_angle_rad, s.sw_rate_rad_s) = z.tolist()
         # body lateral acceleration a_y = vy_dot + vx r (mean over the period)
         self.lateral_accel_m_s2 = (s.vy_m_s - vy0) / self.dt + self.vx * s.yaw_rate_rad_s
-        self.sw_accel_rad_s2 = float(accel_row[:6] @ z + accel_row[6] * u)
+        zu[:6] = z
+        self.sw_accel_rad_s2 = float(accel_row @ zu)
         return hands.torque(s.sw_angle_rad, s.sw_rate_rad_s, self.sw_accel_rad_s2)
