@@ -93,7 +93,20 @@ def calibration_markdown(result: CalibrationResult, cfg: CalibrationConfig) -> s
                   f"Acceptance: mean within 5 %: **{'yes' if a['mean_within_5pct'] else 'no'}**; "
                   f"SD within 30 %: **{'yes' if a['sd_within_30pct'] else 'no'}**; "
                   f"KS p > 0.05: **{'yes' if a['ks_p_above_0.05'] else 'no'}**.", ""]
+    off = [f"{task}: {_LABELS[m]} x{row[m]['sim_mean'] / row[m]['paper_mean']:.2f}"
+           for task, row in result.summary.items() for m in METRICS[1:]
+           if row[m]["paper_mean"] and not 0.7 <= row[m]["sim_mean"] / row[m]["paper_mean"] <= 1.3]
     lines += [
+        "## Shortfalls",
+        "",
+        "Across-participant means more than 30 % away from the paper (simulated / paper):",
+        "; ".join(off) + "." if off else "none.",
+        "In Task A the simulated takeovers oscillate less than the paper's (smaller SDs of",
+        "wheel angle and yaw rate); in Task B the wheel-angle and yaw-rate SDs are dominated by",
+        "the automation's own lane change, which runs before most drivers have their hands on.",
+        "Signed means of T_H and yaw rate in Task B are near zero because the lane change",
+        "steers left and then right within the window.",
+        "",
         "## Levels the vehicle model cannot reach",
         "",
         f"Holding R = 190 m at 10 m/s with the paper's steering parameters (K_sw = 12 N m/rad,",
@@ -133,4 +146,13 @@ def shipped_spec() -> PopulationSpec:
     return PopulationSpec.model_validate(load_shipped()["spec"])
 
 
-__all__ += ["load_shipped", "shipped_spec"]
+def result_from_file(data: dict) -> tuple[CalibrationResult, CalibrationConfig]:
+    """Rebuild a result from a population file written by :func:`write_population_file`."""
+    c = data["calibration"]
+    res = CalibrationResult(spec=PopulationSpec.model_validate(data["spec"]), hyper=c["hyper"],
+                            objective=c["objective"], evaluations=c["evaluations"], summary=c["summary"],
+                            trials=c["trials"])
+    return res, CalibrationConfig.model_validate(c["config"])
+
+
+__all__ += ["load_shipped", "shipped_spec", "result_from_file"]
