@@ -123,6 +123,31 @@ def replay(
     typer.echo(run_replay(measurements, strategy, out, config))
 
 
+@app.command()
+def bench(
+    json_out: Optional[Path] = typer.Option(None, "--json", help="also write the results as JSON"),
+    quick: bool = typer.Option(False, "--quick", help="small counts: a smoke run, not for reporting"),
+    only: Optional[str] = typer.Option(None, help="comma list of sections: mpc,step,trial,study,memory"),
+) -> None:
+    """Benchmarks: MPC solve, controller step, trial speed, study scaling, memory."""
+    from takeover.bench.suite import print_table, run_bench, write_json
+    from takeover.errors import ConfigError
+
+    all_sections = ("mpc", "step", "trial", "study", "memory")
+    sections = all_sections if only is None else tuple(x.strip() for x in only.split(",") if x.strip())
+    bad = [x for x in sections if x not in all_sections]
+    if bad or not sections:
+        raise ConfigError(f"only: sections must be among {','.join(all_sections)}; got {only!r}")
+    if json_out is not None:
+        from takeover.io.files import prepare_out_dir
+
+        prepare_out_dir(json_out.parent if str(json_out.parent) else Path("."), field="json")
+    res = run_bench(quick=quick, sections=sections, log=lambda m: typer.echo(m, err=True))
+    print_table(res)
+    if json_out is not None:
+        write_json(res, json_out)
+
+
 def main(argv: list[str] | None = None) -> int:
     """Entry point: one-line errors with exit code 2, never a traceback."""
     try:

@@ -96,11 +96,11 @@ def test_solver_failure_falls_back_to_shifted_plan(monkeypatch):
     m.plan, m.prev_torque = old_plan.copy(), 3.1
     calls = []
 
-    def broken(f, lb, ub, blo=None, bup=None):
+    def broken(f):
         calls.append(1)
         return np.full(N, np.nan), -1
 
-    monkeypatch.setattr(m.qp, "solve", broken)
+    monkeypatch.setattr(m.qp, "solve_in_place", broken)
     res = m.make_step(np.array([0.1, 0.0, 0.01, 0.0, 0.1, 0.0]), 1 / 190)
     assert calls and res.fallback and res.exitflag == -1
     expected = np.clip(np.concatenate([old_plan[1:], old_plan[-1:]]), -T_MAX, T_MAX)
@@ -120,7 +120,7 @@ def test_solver_failure_falls_back_to_shifted_plan(monkeypatch):
 def test_non_finite_measurement_falls_back_without_solving(monkeypatch):
     m = LaneKeepingMPC(LaneMPCParams(), P, V)
     m.plan, m.prev_torque = np.full(N, -2.0), -2.0
-    monkeypatch.setattr(m.qp, "solve", lambda *a: pytest.fail("solver called with NaN data"))
+    monkeypatch.setattr(m.qp, "solve_in_place", lambda *a: pytest.fail("solver called with NaN data"))
     res = m.make_step(np.array([np.nan, 0, 0, 0, 0, 0]), 0.0)
     assert res.fallback and res.torque_Nm == -2.0 and np.all(res.plan == -2.0)
 
@@ -129,7 +129,7 @@ def test_controller_flags_fallback(monkeypatch):
     ctrl = TakeoverController(ControllerConfig())
     ok = ctrl.step(Measurement(t_s=0.0, curvature_1_m=0.0))
     assert "lane_mpc_fallback" not in ok.status
-    monkeypatch.setattr(ctrl.lane_mpc.qp, "solve", lambda *a: (np.full(N, np.nan), -2))
+    monkeypatch.setattr(ctrl.lane_mpc.qp, "solve_in_place", lambda *a: (np.full(N, np.nan), -2))
     bad = ctrl.step(Measurement(t_s=0.02, curvature_1_m=0.0))
     assert "lane_mpc_fallback" in bad.status and "lane_mpc_fallback" in bad.status_text
     assert np.isfinite(bad.torque_ref_Nm) and np.isfinite(bad.torque_automation_Nm)

@@ -36,7 +36,6 @@ def bench_lane_mpc(n_solves: int = 100_000, with_osqp: bool = True) -> dict:
     mpc = LaneKeepingMPC(cfg.lane_mpc, cfg.vehicle, cfg.nominal_speed_m_s)
     m = len(xi_seq)
     sw = Stopwatch(n_solves)
-    vectors = []
     for i in range(n_solves):
         j = i % m
         if j == 0:
@@ -44,13 +43,29 @@ def bench_lane_mpc(n_solves: int = 100_000, with_osqp: bool = True) -> dict:
         sw.start()
         mpc.make_step(xi_seq[j], k_seq[j])
         sw.stop()
-        if with_osqp and i < m:
-            vectors.append(mpc.qp_vectors(xi_seq[j], k_seq[j], mpc.plan[0]))
-    out = {"lane_mpc": sw.summary()}
+    out = {"lane_mpc": sw.summary(), "daqp_solve": _bench_daqp_solve(mpc, xi_seq, k_seq, n_solves)}
     if with_osqp:
         out["osqp"] = _bench_osqp(mpc, xi_seq, k_seq, n_solves)
-        out["osqp_ratio"] = out["osqp"]["median_us"] / out["lane_mpc"]["median_us"]
+        out["osqp_ratio"] = out["osqp"]["median_us"] / out["daqp_solve"]["median_us"]
     return out
+
+
+def _bench_daqp_solve(mpc: LaneKeepingMPC, xi_seq, k_seq, n_solves: int) -> dict:
+    """The solver call alone (vector update + solve), as timed for osqp."""
+    mpc.reset()
+    m = len(xi_seq)
+    sw = Stopwatch(n_solves)
+    prev = 0.0
+    for i in range(n_solves):
+        j = i % m
+        if j == 0:
+            prev = 0.0
+        f, lb, ub, blo, bup = mpc.qp_vectors(xi_seq[j], k_seq[j], prev)
+        sw.start()
+        x, _ = mpc.qp.solve(f, lb, ub, blo, bup)
+        sw.stop()
+        prev = float(x[0])
+    return sw.summary()
 
 
 def _bench_osqp(mpc: LaneKeepingMPC, xi_seq, k_seq, n_solves: int) -> dict:

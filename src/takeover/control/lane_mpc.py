@@ -129,6 +129,9 @@ class LaneKeepingMPC:
         self._F = np.hstack([self.Fx, self.Fk])       # f = F [xi; kappa]
         self._z = np.zeros(self._F.shape[1])
         self._blo = -self._rate_rows
+        lo, hi = self.qp.lower, self.qp.upper  # constant parts of the bound buffers
+        lo[:N], hi[:N] = -p.torque_max_Nm, p.torque_max_Nm
+        lo[N:], hi[N:] = -self._rate_rows, self._rate_rows
         # prediction matrices kept for tests and diagnostics
         self.Psi, self.Theta, self.Lam, self.C = Psi, Theta, Lam, C
 
@@ -170,7 +173,8 @@ class LaneKeepingMPC:
         """
         p = self.params
         kappa = self.preview(curvature)
-        z, f, lb, ub = self._z, self._f, self._lb, self._ub
+        z, f = self._z, self._f
+        lb, ub = self.qp.lower, self.qp.upper
         z[:6] = xi
         z[6:] = kappa
         np.dot(self._F, z, out=f)
@@ -182,7 +186,7 @@ class LaneKeepingMPC:
         flag = -99
         ok = math.isfinite(f.dot(f))
         if ok:
-            x, flag = self.qp.solve(f, lb, ub, self._blo, self._rate_rows)
+            x, flag = self.qp.solve_in_place(f)
             ok = flag >= 1 and math.isfinite(x.dot(x))
         if ok:
             plan = x

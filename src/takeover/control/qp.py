@@ -58,6 +58,30 @@ class DenseQP:
         self.last_iterations = int(info.get("iterations", 0)) if isinstance(info, dict) else 0
         return np.asarray(x), int(flag)
 
+    @property
+    def lower(self) -> np.ndarray:
+        """Lower bounds buffer ``[lb; blo]``, editable in place before :meth:`solve_in_place`."""
+        return self._blo
+
+    @property
+    def upper(self) -> np.ndarray:
+        """Upper bounds buffer ``[ub; bup]``, editable in place before :meth:`solve_in_place`."""
+        return self._bup
+
+    def solve_in_place(self, f: np.ndarray) -> tuple[np.ndarray, int]:
+        """Solve with the bounds currently in :attr:`lower` / :attr:`upper` (no copies)."""
+        if not self._setup:
+            flag, _ = self._model.setup(self.H, f, self.A, self._bup, self._blo)
+            if flag < 0:
+                self.last_exitflag = int(flag)
+                return np.full(self.n, np.nan), int(flag)
+            self._setup = True
+        else:
+            self._model.update(f=f, bupper=self._bup, blower=self._blo)
+        x, _, flag, _ = self._model.solve()
+        self.last_exitflag = flag
+        return x, flag
+
     def reset(self) -> None:
         """Drop the warm start (next solve re-runs the setup)."""
         self._model = daqp.Model()
