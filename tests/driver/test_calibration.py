@@ -6,27 +6,33 @@ import math
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 from pydantic import ValidationError
 
 import takeover.driver.calibration as cal
 from takeover.driver.calibration_report import acceptance, load_shipped
 from takeover.driver.spec import PopulationSpec
 from takeover.errors import ConfigError
+from takeover.study.config import StudyConfig
+from takeover.study.trials import make_specs, run_trial
 
-TINY = cal.CalibrationConfig(n=1, tasks=("A",), post_tor_s=9.0, awareness_grid_s=(1.5,), overcorrection_grid=(2.0,),
-                             max_evals=2, workers=1)
+TINY = cal.CalibrationConfig(n=2, tasks=("A",), awareness_grid_s=(1.5,), overcorrection_grid=(4.0,),
+                             feel_error_grid=(0.3,), max_evals=2, workers=1)
 
 
 @pytest.fixture
 def recorded(monkeypatch):
+    import takeover.sim.simulator as simulator
+
     seen = []
-    real = cal.simulate
+    real = simulator.simulate
 
     def spy(scenario, strategy="automation", *a, **k):
         seen.append(strategy)
         return real(scenario, strategy, *a, **k)
 
-    monkeypatch.setattr(cal, "simulate", spy)
+    monkeypatch.setattr(simulator, "simulate", spy)
     return seen
 
 
@@ -42,7 +48,9 @@ def test_proposed_is_refused_everywhere():
     with pytest.raises(ConfigError, match="proposed"):
         cal.run_trials(PopulationSpec(), cfg)
     with pytest.raises(ConfigError, match="proposed"):
-        cal._run_trial((PopulationSpec().model_dump_json(), 1, 1, "A", "proposed", 5.0))
+        cal._run_trial((PopulationSpec().model_dump_json(), StudyConfig().model_dump_json(), 1, "A", "proposed"))
+    with pytest.raises(ConfigError, match="proposed"):
+        cal.study_config(cfg)
 
 
 def test_calibration_is_reproducible():
@@ -73,11 +81,37 @@ def test_shipped_trials_reproduce():
     cfg = cal.CalibrationConfig.model_validate(shipped["calibration"]["config"])
     spec = PopulationSpec.model_validate(shipped["spec"])
     stored = {(r["task"], r["participant"]): r for r in shipped["calibration"]["trials"]}
+    study_json = cal.study_config(cfg).model_dump_json()
     for task, i in (("A", 1), ("B", 2)):
-        got = cal._run_trial((spec.model_dump_json(), cfg.seed, i, task, cfg.strategy, cfg.post_tor_s))
+        got = cal._run_trial((spec.model_dump_json(), study_json, i, task, cfg.strategy))
         ref = stored[(task, i)]
         for k in cal.METRICS:
             assert (math.isnan(got[k]) and math.isnan(ref[k] if ref[k] is not None else math.nan)) or got[k] == ref[k]
+
+
+def test_calibration_trials_are_the_default_reproduce_trials():
+    """A default study (what `takeover reproduce` runs) gives the calibration's baseline rows bit for bit."""
+    shipped = load_shipped()
+    cfg = cal.CalibrationConfig.model_validate(shipped["calibration"]["config"])
+    stored = {(r["task"], r["participant"]): r for r in shipped["calibration"]["trials"]}
+    study = StudyConfig()
+    assert study.seed == cfg.study_seed and study.population_seed is None and cfg.seed == 2019
+    want = {("A", 3), ("B", 5)}
+    specs = [s for s in make_specs(study) if s.strategy == "baseline" and (s.task, s.participant) in want]
+    assert len(specs) == 2
+    for spec in specs:
+        row, _ = run_trial(spec, study.model_dump_json())  # the package's default population
+        for k in cal.METRICS:
+            assert row[k] == stored[(spec.task, spec.participant)][k], k
+
+
+@settings(max_examples=40, deadline=None)
+@given(h=st.floats(-5.0, 20.0), sd=st.floats(-1.0, 5.0))
+def test_hands_on_mean_cannot_leave_the_literature_range(h, sd):
+    spec = cal.apply_hyper(PopulationSpec(), [h, sd, 2.0, 4.0, 0.3])
+    lo, hi = cal.HANDS_ON_MEAN_BOUNDS_S
+    assert lo <= spec.hands_on_s.mean <= hi
+    assert cal.HANDS_ON_SD_BOUNDS_S[0] <= spec.hands_on_s.sd <= cal.HANDS_ON_SD_BOUNDS_S[1]
 
 
 @pytest.mark.slow

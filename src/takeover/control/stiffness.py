@@ -1,7 +1,18 @@
 """Online estimate of the driver's arm stiffness K (eq. 1), for the physical state.
 
-Model
------
+Two models, selected by ``StiffnessEstimatorParams.model``:
+
+* ``"interaction"`` (default, described below): the torque input is the hand torque
+  a rim torque sensor reads, as in the simulator's plant (``vehicle/plant.py``). K
+  shows only in wheel motion caused by the motor torques, hence :func:`probe_torque`.
+* ``"applied"``: the torque input is the driver's *applied* torque driving arms and
+  column together, eq. 1 read literally (the paper's assumption, refs. 32-35);
+  implemented in :mod:`takeover.control.stiffness_applied`. On an interaction-torque
+  sensor it reads K near 0 (the column alone explains the data), so the controller
+  keeps ``"interaction"``.
+
+Model (interaction)
+-------------------
 The torque sensor reads the hand torque on the rim,
 ``T_H = V - K theta - B theta_dot - J theta_ddot`` with ``V = T_act + K theta_eq``
 the driver's voluntary part (unknown, mostly below ~1 Hz), and the column obeys
@@ -53,13 +64,14 @@ high-pass corner, relative to the torque-sensor noise: the standard error is abo
 ``theta_rms`` and ``N`` effective samples, so a small K next to ``K_sw = 12`` is
 hard. The slow torques of lane keeping (< 1 Hz) are removed with ``V``;
 :func:`probe_torque` is a multisine the haptic motor can add (deviation E1).
-The hot path is pure-float arithmetic (no arrays), ~20 us per update.
+The hot path is pure-float arithmetic (no arrays), ~10 us per update.
 """
 
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import Literal
 
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field, model_validator
@@ -82,6 +94,11 @@ class StiffnessEstimatorParams(BaseModel):
 
     model_config = ConfigDict(extra="forbid", frozen=True)
 
+    model: Literal["interaction", "applied"] = Field(
+        "interaction",
+        description="what the torque input is: the hand torque a rim sensor reads ('interaction'), "
+        "or the driver's applied torque of eq. 1 ('applied'; see takeover.control.stiffness_applied)",
+    )
     k_threshold_Nm_rad: float = Field(2.5, ge=0, description="K1: physical state high above it [N m/rad]")
     forgetting: float = Field(0.96, gt=0.5, lt=1.0, description="forgetting factor per sample [-] (memory dt/(1-lam))")
     highpass_hz: float = Field(1.3, gt=0, le=10.0, description="high-pass corner removing the voluntary torque [Hz]")
@@ -111,6 +128,27 @@ class StiffnessEstimatorParams(BaseModel):
     torque_limit_Nm: float = Field(50.0, gt=0, description="torque inputs are clipped to +- this [N m]")
     angle_limit_rad: float = Field(20.0, gt=0, description="angle input clipped to +- this [rad]")
     rate_limit_rad_s: float = Field(50.0, gt=0, description="rate input clipped to +- this [rad/s]")
+    # -- 'applied' model only
+    torque_sampling: Literal["instant", "hold"] = Field(
+        "instant",
+        description="applied model: torque samples are instantaneous values of a continuous torque ('instant') "
+        "or held over each period ('hold', a ZOH-discretised simulation)",
+    )
+    applied_forgetting: float = Field(
+        0.99, gt=0.5, lt=1.0, description="applied model: forgetting factor per sample [-] (memory dt/(1-lam))"
+    )
+    torque_noise_rel: float = Field(
+        0.03, ge=0, le=1.0, description="applied model: torque-sensor noise SD as a share of |T| [-] (weights)"
+    )
+    torque_noise_floor_Nm: float = Field(
+        0.01, gt=0, description="applied model: torque-sensor noise SD at zero torque [N m] (weights)"
+    )
+    applied_change_discount: float = Field(
+        0.002, gt=0, le=1.0, description="applied model: share of the past information kept at a change of K [-]"
+    )
+    j_prior_sd_kgm2: float = Field(0.1, gt=0, description="applied model: prior SD of the arm inertia J [kg m^2]")
+    b_prior_sd_Nms_rad: float = Field(1.0, gt=0, description="applied model: prior SD of the arm damping B [N m s/rad]")
+    k_prior_sd_Nm_rad: float = Field(30.0, gt=0, description="applied model: prior SD of the arm stiffness K [N m/rad]")
 
     @model_validator(mode="after")
     def _prior_in_range(self) -> "StiffnessEstimatorParams":
@@ -177,13 +215,8 @@ class _HighPass:
         return x
 
 
-def _solve3(a: list[float], b: list[float], transpose: bool = False) -> list[float] | None:
-    """Solve the 3x3 system ``A x = b`` (or ``A^T x = b``), ``A`` row-major, by Cramer's rule.
-
-    Returns None when ``A`` is numerically singular or the result is not finite.
-    """
-    if transpose:
-        a = [a[0], a[3], a[6], a[1], a[4], a[7], a[2], a[5], a[8]]
+def _inv3(a: list[float]) -> list[float] | None:
+    """Inverse of the 3x3 matrix ``a`` (row-major) by cofactors; None if numerically singular."""
     c0 = a[4] * a[8] - a[5] * a[7]
     c1 = a[5] * a[6] - a[3] * a[8]
     c2 = a[3] * a[7] - a[4] * a[6]
@@ -191,10 +224,20 @@ def _solve3(a: list[float], b: list[float], transpose: bool = False) -> list[flo
     scale = abs(a[0] * a[4] * a[8]) + abs(a[1] * a[5] * a[6]) + abs(a[2] * a[3] * a[7])
     if not (abs(det) > 1e-12 * scale and math.isfinite(det)):
         return None
-    x0 = (b[0] * c0 + a[1] * (a[5] * b[2] - b[1] * a[8]) + a[2] * (b[1] * a[7] - a[4] * b[2])) / det
-    x1 = (a[0] * (b[1] * a[8] - a[5] * b[2]) + b[0] * c1 + a[2] * (a[3] * b[2] - b[1] * a[6])) / det
-    x2 = (a[0] * (a[4] * b[2] - b[1] * a[7]) + a[1] * (b[1] * a[6] - a[3] * b[2]) + b[0] * c2) / det
-    if not (math.isfinite(x0) and math.isfinite(x1) and math.isfinite(x2)):
+    i = 1.0 / det
+    return [
+        c0 * i, (a[2] * a[7] - a[1] * a[8]) * i, (a[1] * a[5] - a[2] * a[4]) * i,
+        c1 * i, (a[0] * a[8] - a[2] * a[6]) * i, (a[2] * a[3] - a[0] * a[5]) * i,
+        c2 * i, (a[1] * a[6] - a[0] * a[7]) * i, (a[0] * a[4] - a[1] * a[3]) * i,
+    ]
+
+
+def _mul3(m: list[float], v: list[float]) -> list[float] | None:
+    """``m v`` for a row-major 3x3 ``m``; None if not finite."""
+    x0 = m[0] * v[0] + m[1] * v[1] + m[2] * v[2]
+    x1 = m[3] * v[0] + m[4] * v[1] + m[5] * v[2]
+    x2 = m[6] * v[0] + m[7] * v[1] + m[8] * v[2]
+    if (x0 - x0) + (x1 - x1) + (x2 - x2) != 0.0:
         return None
     return [x0, x1, x2]
 
@@ -217,6 +260,13 @@ class StiffnessEstimator:
         if not (math.isfinite(dt_s) and dt_s > 0):
             raise ValueError("dt_s must be a positive finite number")
         self.params, self.dt_s = params, float(dt_s)
+        if params.model == "applied":
+            from takeover.control.stiffness_applied import AppliedStiffnessEstimator
+
+            # bind the other model's methods on the instance: no extra call per update
+            impl = AppliedStiffnessEstimator(params, vehicle, self.dt_s)
+            self.update, self.reset = impl.update, impl.reset
+            return
         self._isw, self._bsw, self._ksw = vehicle.isw_kgm2, vehicle.bsw_Nms_rad, vehicle.ksw_Nm_rad
         coeffs = highpass_sections(params.highpass_hz, self.dt_s, params.highpass_sections)
         # filters: theta, theta_dot, T_ext, T_H, and the auxiliary model's theta, theta_dot
@@ -297,19 +347,20 @@ class StiffnessEstimator:
         p = self.params
         self._since_update_s += self.dt_s
         hands = bool(hands_on)
-        vals = (sw_angle_rad, sw_rate_rad_s, torque_external_Nm, torque_driver_Nm)
         try:
-            finite = all(math.isfinite(v) for v in vals)
-        except TypeError:
-            finite = False
-        if not finite:
+            th, om = float(sw_angle_rad), float(sw_rate_rad_s)
+            text, tq = float(torque_external_Nm), float(torque_driver_Nm)
+        except (TypeError, ValueError):
+            th = math.nan
+        # x - x is 0 for finite x and NaN for NaN/inf: one test instead of four calls
+        if (th - th) + (om - om) + (text - text) + (tq - tq) != 0.0:
             self._started = False
             self._hands = hands
             return self._estimate(poor=True)
-        th = _clip(float(sw_angle_rad), p.angle_limit_rad)
-        om = _clip(float(sw_rate_rad_s), p.rate_limit_rad_s)
-        text = _clip(float(torque_external_Nm), p.torque_limit_Nm)
-        tq = _clip(float(torque_driver_Nm), p.torque_limit_Nm)
+        th = _clip(th, p.angle_limit_rad)
+        om = _clip(om, p.rate_limit_rad_s)
+        text = _clip(text, p.torque_limit_Nm)
+        tq = _clip(tq, p.torque_limit_Nm)
 
         if hands and not self._hands:
             self._restart_ls()
@@ -381,7 +432,8 @@ class StiffnessEstimator:
         r[0] = lam * r[0] + z0 * y + lam1 * r0[0] * b0[0]
         r[1] = lam * r[1] + z1 * y + lam1 * r0[1] * b0[1]
         r[2] = lam * r[2] + z2 * y + lam1 * r0[2] * b0[2]
-        sol = _solve3(R, r)
+        inv = _inv3(R)
+        sol = None if inv is None else _mul3(inv, r)
         k = self._k_from_beta(sol) if sol is not None else math.nan
         if not math.isfinite(k):
             self._restart_ls()  # numerical trouble: start over, keep the held estimate
@@ -390,17 +442,16 @@ class StiffnessEstimator:
         self._n_upd += 1
         self._res_ms = lam * self._res_ms + lam1 * res * res
         self._k = min(max(k, 0.0), p.k_max_Nm_rad)
-        self._k_std = self._std_k(sol, lam)
+        self._k_std = self._std_k(sol, lam, inv)
         self._since_update_s = 0.0
         return self._estimate(poor=False)
 
-    def _std_k(self, beta: list[float], lam: float) -> float:
+    def _std_k(self, beta: list[float], lam: float, inv: list[float]) -> float:
         """Standard error of K: ``sigma^2 dk^T R^-1 S R^-T dk`` (IV covariance, delta method)."""
         g = beta[2]
-        dk = [1.0 / (1.0 - g), 0.0, (self._ksw + beta[0]) / (1.0 - g) ** 2]
-        w = _solve3(self._R, dk, transpose=True)
-        if w is None:
-            return math.inf
+        d0, d2 = 1.0 / (1.0 - g), (self._ksw + beta[0]) / (1.0 - g) ** 2
+        # w = R^-T dk with dk = (d0, 0, d2)
+        w = (inv[0] * d0 + inv[6] * d2, inv[1] * d0 + inv[7] * d2, inv[2] * d0 + inv[8] * d2)
         S = self._S
         q = (
             S[0] * w[0] * w[0] + S[4] * w[1] * w[1] + S[8] * w[2] * w[2]

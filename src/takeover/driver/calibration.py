@@ -4,14 +4,21 @@ A few population-level hyper-parameters are fitted so that simulated
 ``baseline`` takeovers of the participants match the paper's per-participant
 baseline data (``takeover/data/baseline_participants.csv``):
 
-1. a small grid over the awareness recovery time and the over-correction
-   gain (they shape the post-takeover oscillation), then
-2. Nelder-Mead from a fixed start over the mean and SD of the hands-on
-   reaction time (they place and spread the takeover times).
+1. a small grid over the awareness recovery time, the over-correction gain and
+   the wheel-feel error at hands-on (they shape the oscillating stabilisation after
+   hands-on), then
+2. bounded Nelder-Mead from a fixed start over the mean and SD of the hands-on
+   time. The mean may only move inside :data:`HANDS_ON_MEAN_BOUNDS_S`, the
+   range the takeover literature reports, so it cannot run off to hide a
+   stabilisation that is too quick.
 
-Participants and trial seeds are fixed (common random numbers), so the
-objective is deterministic. The ``proposed`` strategy is never simulated
-here: its measured results are held out and the simulation must predict them.
+The trials are exactly those a default ``takeover reproduce`` runs: the same
+population (seed), the same study trial seeds
+(:func:`takeover.study.trials.trial_seed`), the same ``SimConfig``, duration
+and metric settings, through :func:`takeover.study.trials.run_trial`. The
+objective is therefore deterministic (common random numbers). The ``proposed``
+strategy is never simulated here: its measured results are held out and the
+simulation must predict them.
 """
 
 from __future__ import annotations
@@ -29,44 +36,56 @@ from pydantic import BaseModel, ConfigDict, Field, field_validator
 from scipy.optimize import minimize
 from scipy.stats import ks_2samp
 
-from takeover.driver.population import DEFAULT_SEED, participant_scores
-from takeover.driver.spec import PopulationSpec, draw_params
+from takeover.driver.population import DEFAULT_SEED, Population
+from takeover.driver.spec import PopulationSpec
 from takeover.errors import ConfigError, InputFileError
-from takeover.sim.simulator import simulate
+from takeover.study.config import StudyConfig
+from takeover.study.trials import TrialSpec, run_trial, trial_seed
 
 __all__ = [
-    "CalibrationConfig", "CalibrationResult", "HYPER_PARAMETERS", "FORBIDDEN_STRATEGIES",
-    "apply_hyper", "read_baseline_csv", "trial_seed", "run_trials", "summarise", "objective_value",
-    "calibrate",
+    "CalibrationConfig", "CalibrationResult", "HYPER_PARAMETERS", "FORBIDDEN_STRATEGIES", "HANDS_ON_MEAN_BOUNDS_S",
+    "HANDS_ON_SD_BOUNDS_S", "apply_hyper", "read_baseline_csv", "study_config", "run_trials", "summarise",
+    "objective_value", "calibrate",
 ]
 
 #: Strategies the calibration must never run.
 FORBIDDEN_STRATEGIES = frozenset({"proposed"})
 
 #: Fitted hyper-parameters, in the order of the search vector.
-HYPER_PARAMETERS = ("hands_on_mean_s", "hands_on_sd_s", "awareness_tau_mean_s", "overcorrection_mean")
+HYPER_PARAMETERS = ("hands_on_mean_s", "hands_on_sd_s", "awareness_tau_mean_s", "overcorrection_mean",
+                    "feel_error_mean")
+
+#: Allowed range of the population's mean hands-on time [s]: the few seconds the
+#: takeover literature reports (docs/driver-model.md, section 1).
+HANDS_ON_MEAN_BOUNDS_S = (2.0, 4.0)
+#: Allowed range of its across-participant SD [s].
+HANDS_ON_SD_BOUNDS_S = (0.2, 1.2)
 
 #: Baseline metrics compared with the paper (CSV column names = trial metric names).
 METRICS = ("takeover_time_s", "torque_mean_Nm", "torque_sd_Nm", "sw_angle_mean_deg", "sw_angle_sd_deg",
            "yaw_rate_mean_deg_s", "yaw_rate_sd_deg_s")
 
+#: Metrics whose across-participant means enter the objective besides the takeover time.
+SHAPE_METRICS = ("sw_angle_sd_deg", "yaw_rate_sd_deg_s")
+
 # objective weights on squared relative errors of across-participant statistics
-_W_TT_MEAN, _W_TT_SD, _W_SHAPE, _W_INCOMPLETE = 20.0, 2.0, 0.02, 1.0
+_W_TT_MEAN, _W_TT_SD, _W_SHAPE, _W_INCOMPLETE = 20.0, 2.0, 0.5, 1.0
 
 
 class CalibrationConfig(BaseModel):
     """What the calibration simulates and how it searches."""
 
     model_config = ConfigDict(extra="forbid", frozen=True)
-    n: int = Field(26, ge=1, le=500, description="participants (the paper had 26)")
+    n: int = Field(26, ge=2, le=500, description="participants (the paper had 26)")
     seed: int = Field(DEFAULT_SEED, description="population seed")
+    study_seed: int = Field(0, ge=0, description="study seed of the trial seeds (default: a default study's)")
     tasks: tuple[str, ...] = Field(("A", "B"), min_length=1, description="tasks to fit")
     strategy: str = Field("baseline", description="strategy the paper's data were taken with")
-    post_tor_s: float = Field(16.0, gt=2, le=60, description="simulated time after the TOR [s]")
-    awareness_grid_s: tuple[float, ...] = Field((1.0, 2.0, 3.0), min_length=1, description="grid of awareness_tau means [s]")
-    overcorrection_grid: tuple[float, ...] = Field((2.0, 3.0, 4.0), min_length=1, description="grid of over-correction means [-]")
-    start_hands_on_s: tuple[float, float] = Field((5.0, 0.4), description="Nelder-Mead start: hands-on mean, SD [s]")
-    max_evals: int = Field(20, ge=1, le=400, description="Nelder-Mead objective evaluations at most")
+    awareness_grid_s: tuple[float, ...] = Field((1.6, 2.4), min_length=1, description="grid of awareness_tau means [s]")
+    overcorrection_grid: tuple[float, ...] = Field((4.0, 5.5), min_length=1, description="grid of over-correction means [-]")
+    feel_error_grid: tuple[float, ...] = Field((0.25, 0.45), min_length=1, description="grid of wheel-feel error means at hands-on [-]")
+    start_hands_on_s: tuple[float, float] = Field((3.0, 0.6), description="Nelder-Mead start: hands-on mean, SD [s]")
+    max_evals: int = Field(14, ge=1, le=400, description="Nelder-Mead objective evaluations at most")
     workers: int = Field(2, ge=1, le=8, description="worker processes (1 = in-process)")
 
     @field_validator("strategy")
@@ -90,15 +109,26 @@ class CalibrationResult:
     history: list[dict] = field(default_factory=list)
 
 
+def _clip(v: float, lo_hi: tuple[float, float]) -> float:
+    return float(min(max(v, lo_hi[0]), lo_hi[1]))
+
+
 def apply_hyper(spec: PopulationSpec, x) -> PopulationSpec:
-    """``spec`` with the hyper-parameters of :data:`HYPER_PARAMETERS` set from ``x``."""
-    h_mean, h_sd, aw, oc = (float(v) for v in x)
+    """``spec`` with the hyper-parameters of :data:`HYPER_PARAMETERS` set from ``x``.
+
+    The hands-on mean and SD are clipped into their bounds; the other
+    distributions keep their coefficient of variation (over-correction: of
+    ``g0 - 1``; the feel error keeps its SD).
+    """
+    h_mean, h_sd, aw, oc, fe = (float(v) for v in x)
+    oc_sd = (oc - 1.0) * spec.overcorrection.sd / max(spec.overcorrection.mean - 1.0, 1e-9)
     return spec.model_copy(update={
-        "hands_on_s": spec.hands_on_s.model_copy(update={"mean": max(h_mean, 0.5), "sd": max(h_sd, 0.0)}),
+        "hands_on_s": spec.hands_on_s.model_copy(
+            update={"mean": _clip(h_mean, HANDS_ON_MEAN_BOUNDS_S), "sd": _clip(h_sd, HANDS_ON_SD_BOUNDS_S)}),
         "awareness_tau_s": spec.awareness_tau_s.model_copy(
             update={"mean": aw, "sd": aw * spec.awareness_tau_s.sd / spec.awareness_tau_s.mean}),
-        "overcorrection": spec.overcorrection.model_copy(
-            update={"mean": oc, "sd": (oc - 1.0) * spec.overcorrection.sd / max(spec.overcorrection.mean - 1.0, 1e-9)}),
+        "overcorrection": spec.overcorrection.model_copy(update={"mean": oc, "sd": oc_sd}),
+        "feel_error": spec.feel_error.model_copy(update={"mean": fe}),
     })
 
 
@@ -117,40 +147,39 @@ def read_baseline_csv(path: str | Path | None = None) -> pd.DataFrame:
     return df
 
 
-def trial_seed(seed: int, participant: int, task: str) -> int:
-    """Simulation seed of one trial: fixed per participant and task (common random numbers)."""
-    return int(np.random.SeedSequence([int(seed), int(participant), *map(ord, task)]).generate_state(1)[0])
+def study_config(cfg: CalibrationConfig) -> StudyConfig:
+    """The study whose ``cfg.strategy`` trials the calibration runs.
+
+    Everything that changes a trial's result (seed, simulation, duration,
+    metric settings) is a default study's, so a default ``takeover reproduce``
+    runs the very same baseline trials.
+    """
+    if cfg.strategy in FORBIDDEN_STRATEGIES:
+        raise ConfigError(f"strategy: the calibration may not run {cfg.strategy!r}")
+    return StudyConfig(participants=cfg.n, tasks=cfg.tasks, strategies=(cfg.strategy,), seed=cfg.study_seed,
+                       population_seed=cfg.seed)
 
 
-@lru_cache(maxsize=8)
-def _scenario(task: str):
-    from takeover.road.library import load_scenario
-
-    return load_scenario(task)
+@lru_cache(maxsize=4)
+def _population(spec_json: str, n: int, seed: int) -> Population:
+    return Population(n, seed, PopulationSpec.model_validate_json(spec_json))
 
 
 def _run_trial(job: tuple) -> dict:
-    spec_json, seed, i, task, strategy, post_tor_s = job
+    spec_json, study_json, i, task, strategy = job
     if strategy in FORBIDDEN_STRATEGIES:
         raise ConfigError(f"strategy: the calibration may not run {strategy!r}")
-    from takeover.driver.human import HumanDriver
-    from takeover.metrics.trial import trial_metrics
-
-    spec = PopulationSpec.model_validate_json(spec_json)
-    params = draw_params(spec, i, participant_scores(seed, i))
-    sc = _scenario(task)
-    tr = simulate(sc, strategy, driver=HumanDriver(params), seed=trial_seed(seed, i, task),
-                  duration_s=min(sc.tor_time_s + post_tor_s, sc.duration_s))
-    m = trial_metrics(tr, sc)
-    return {"task": task, "participant": i, **{k: float(m[k]) for k in METRICS}}
+    study = StudyConfig.model_validate_json(study_json)
+    pop = _population(spec_json, study.participants, study.population_seed)
+    row, _ = run_trial(TrialSpec(0, 0, i, task, strategy, trial_seed(study.seed, task, i)), study_json, pop)
+    return {"task": task, "participant": i, **{k: float(row[k]) for k in METRICS}}
 
 
 def run_trials(spec: PopulationSpec, cfg: CalibrationConfig, pool: ProcessPoolExecutor | None = None) -> list[dict]:
     """Simulate every participant on every task under ``cfg.strategy``."""
-    if cfg.strategy in FORBIDDEN_STRATEGIES:
-        raise ConfigError(f"strategy: the calibration may not run {cfg.strategy!r}")
+    study_json = study_config(cfg).model_dump_json()
     js = spec.model_dump_json()
-    jobs = [(js, cfg.seed, i, task, cfg.strategy, cfg.post_tor_s) for task in cfg.tasks for i in range(1, cfg.n + 1)]
+    jobs = [(js, study_json, i, task, cfg.strategy) for task in cfg.tasks for i in range(1, cfg.n + 1)]
     if pool is None:
         return [_run_trial(j) for j in jobs]
     return list(pool.map(_run_trial, jobs, chunksize=max(len(jobs) // (4 * cfg.workers), 1)))
@@ -190,7 +219,7 @@ def objective_value(summary: dict) -> float:
             return 1e6
         f += _W_TT_MEAN * (tt["sim_mean"] / tt["paper_mean"] - 1.0) ** 2
         f += _W_TT_SD * (tt["sim_sd"] / tt["paper_sd"] - 1.0) ** 2
-        for m in ("sw_angle_sd_deg", "yaw_rate_sd_deg_s"):
+        for m in SHAPE_METRICS:
             f += _W_SHAPE * (row[m]["sim_mean"] / row[m]["paper_mean"] - 1.0) ** 2
         f += _W_INCOMPLETE * row["incomplete"]
     return float(f)
@@ -217,15 +246,19 @@ def calibrate(cfg: CalibrationConfig | None = None, base: PopulationSpec | None 
                 log(f"eval {len(history):3d}  x={np.round(x, 3).tolist()}  f={f:.4f}")
             return f, summ, trials
 
-        h0 = list(cfg.start_hands_on_s)
-        grid = [(aw, oc) for aw in cfg.awareness_grid_s for oc in cfg.overcorrection_grid]
-        scores = [evaluate([*h0, aw, oc])[0] for aw, oc in grid]
-        aw, oc = grid[int(np.argmin(scores))]
+        h0 = [_clip(cfg.start_hands_on_s[0], HANDS_ON_MEAN_BOUNDS_S), _clip(cfg.start_hands_on_s[1], HANDS_ON_SD_BOUNDS_S)]
+        grid = [(aw, oc, fe) for aw in cfg.awareness_grid_s for oc in cfg.overcorrection_grid
+                for fe in cfg.feel_error_grid]
+        scores = [evaluate([*h0, *g])[0] for g in grid]
+        shape = grid[int(np.argmin(scores))]
 
-        res = minimize(lambda h: evaluate([h[0], abs(h[1]), aw, oc])[0], np.array(h0), method="Nelder-Mead",
-                       options={"maxfev": cfg.max_evals, "xatol": 0.01, "fatol": 1e-4,
-                                "initial_simplex": np.array([h0, [h0[0] + 0.5, h0[1]], [h0[0], h0[1] + 0.2]])})
-        x = [float(res.x[0]), float(abs(res.x[1])), float(aw), float(oc)]
+        lo, hi = np.array([HANDS_ON_MEAN_BOUNDS_S[0], HANDS_ON_SD_BOUNDS_S[0]]), \
+            np.array([HANDS_ON_MEAN_BOUNDS_S[1], HANDS_ON_SD_BOUNDS_S[1]])
+        simplex = np.clip(np.array([h0, [h0[0] + 0.4, h0[1]], [h0[0], h0[1] + 0.2]]), lo, hi)
+        res = minimize(lambda h: evaluate([h[0], h[1], *shape])[0], np.array(h0), method="Nelder-Mead",
+                       bounds=list(zip(lo, hi)),
+                       options={"maxfev": cfg.max_evals, "xatol": 0.01, "fatol": 1e-4, "initial_simplex": simplex})
+        x = [_clip(float(res.x[0]), HANDS_ON_MEAN_BOUNDS_S), _clip(float(res.x[1]), HANDS_ON_SD_BOUNDS_S), *map(float, shape)]
         f, summ, trials = evaluate(x)
     finally:
         if pool is not None:

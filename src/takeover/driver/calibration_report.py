@@ -6,7 +6,7 @@ import json
 import math
 from pathlib import Path
 
-from takeover.driver.calibration import METRICS, CalibrationConfig, CalibrationResult
+from takeover.driver.calibration import HANDS_ON_MEAN_BOUNDS_S, METRICS, CalibrationConfig, CalibrationResult
 from takeover.driver.spec import PopulationSpec
 from takeover.io.files import atomic_write_json, atomic_write_text
 from takeover.vehicle.params import VehicleParams
@@ -65,11 +65,14 @@ def calibration_markdown(result: CalibrationResult, cfg: CalibrationConfig) -> s
         "simulated by the calibration (`takeover.driver.calibration.FORBIDDEN_STRATEGIES`).",
         "",
         f"Population: n = {cfg.n}, seed = {cfg.seed}; strategy `{cfg.strategy}`; tasks "
-        f"{', '.join(cfg.tasks)}; each trial simulated to {cfg.post_tor_s:g} s after the TOR.",
-        f"Search: grid over awareness recovery x over-correction ({len(cfg.awareness_grid_s)} x "
-        f"{len(cfg.overcorrection_grid)}), then Nelder-Mead on the hands-on time (fixed start "
-        f"{cfg.start_hands_on_s[0]:g} s, SD {cfg.start_hands_on_s[1]:g} s); "
-        f"{result.evaluations} objective evaluations, final objective {result.objective:.4f}.",
+        f"{', '.join(cfg.tasks)}. The trials are those of a default `takeover reproduce` (study seed "
+        f"{cfg.study_seed}, trial seeds `takeover.study.trials.trial_seed`, default `SimConfig`, the "
+        "scenario's full duration), run through `takeover.study.trials.run_trial`.",
+        f"Search: grid over awareness recovery x over-correction x wheel-feel error "
+        f"({len(cfg.awareness_grid_s)} x {len(cfg.overcorrection_grid)} x {len(cfg.feel_error_grid)}), "
+        f"then bounded Nelder-Mead on the hands-on time (start {cfg.start_hands_on_s[0]:g} s, SD "
+        f"{cfg.start_hands_on_s[1]:g} s; mean bounded to {HANDS_ON_MEAN_BOUNDS_S[0]:g}-{HANDS_ON_MEAN_BOUNDS_S[1]:g} s "
+        f"by the literature); {result.evaluations} objective evaluations, final objective {result.objective:.4f}.",
         "",
         "## Fitted hyper-parameters",
         "",
@@ -101,11 +104,9 @@ def calibration_markdown(result: CalibrationResult, cfg: CalibrationConfig) -> s
         "",
         "Across-participant means more than 30 % away from the paper (simulated / paper):",
         "; ".join(off) + "." if off else "none.",
-        "In Task A the simulated takeovers oscillate less than the paper's (smaller SDs of",
-        "wheel angle and yaw rate); in Task B the wheel-angle and yaw-rate SDs are dominated by",
-        "the automation's own lane change, which runs before most drivers have their hands on.",
-        "Signed means of T_H and yaw rate in Task B are near zero because the lane change",
-        "steers left and then right within the window.",
+        "The torque levels are set by the vehicle (next section). The signed means of T_H and yaw",
+        "rate in Task B depend on where in the lane change each takeover window ends; the paper's",
+        "positive means would need its windows to end while the car still heads left.",
         "",
         "## Levels the vehicle model cannot reach",
         "",
@@ -119,8 +120,10 @@ def calibration_markdown(result: CalibrationResult, cfg: CalibrationConfig) -> s
         "oscillating after the takeover and settling. The wheel-angle and yaw-rate means are likewise",
         "fixed by the road (13.9 deg and 2.3 deg/s measured against a steady",
         f"{math.degrees(ss.sw_angle_rad):.1f} deg and {math.degrees(ss.yaw_rate_rad_s):.2f} deg/s).",
-        "Only the takeover-time distribution and, with a small weight, the SDs of wheel angle and",
-        "yaw rate enter the objective (`takeover.driver.calibration.objective_value`).",
+        "The hands-off seconds at the start of each window (T_H = 0, then the full curve torque)",
+        "also set a floor on the SD of T_H in Task A of about 1.5 N m against the paper's 0.6 N m.",
+        "Only the takeover-time distribution and the across-participant means of the SDs of wheel",
+        "angle and yaw rate enter the objective (`takeover.driver.calibration.objective_value`).",
         "",
     ]
     return "\n".join(lines)

@@ -51,7 +51,8 @@ class HumanDriver:
         else:
             self.reaction = sample_reaction_times(p.eyes_on_road_s, p.hands_on_s, p.reaction_jitter_s, rng)
         v = scenario.speed_m_s
-        self._preview = PreviewPoints(scenario.road, v * p.near_time_s, v * p.far_time_s)
+        # aim along the planned path: in a lane change, the manoeuvre the car is already making
+        self._preview = PreviewPoints(scenario.path, v * p.near_time_s, v * p.far_time_s)
         self._steer = None
         self._follow = HapticFollower(p.compliance, p.haptic_gain, p.haptic_tau_s)
         self._remnant = 0.0
@@ -70,8 +71,9 @@ class HumanDriver:
             return DriverAction()  # on the phone: hands off, gaze down
         a = self.awareness = awareness(t - t_eyes, p.awareness_tau_s)
         if self._steer is None:
-            self._steer = TwoPointSteering(p.gain_far, p.gain_near, p.gain_int, p.delay_s, obs.dt_s)
-        near, far = self._preview.angles(obs.x_m, obs.y_m, obs.psi_rad, obs.target_lane_offset_m)
+            self._steer = TwoPointSteering(p.gain_far, p.gain_near, p.gain_int, p.delay_s, obs.dt_s,
+                                           max_delay_s=p.delay_s + p.delay_unaware_s)
+        near, far = self._preview.angles(obs.x_m, obs.y_m, obs.psi_rad, 0.0)
         self._steer.perceive(near, far)
         if t < t_hands:
             return DriverAction(hands_on=False, attention_high=True)
@@ -81,7 +83,7 @@ class HumanDriver:
         th = t - t_hands
         # steering quality recovers from the first feel of the wheel, not from the first glance
         q = awareness(th, p.awareness_tau_s)
-        theta_d = self._steer.step(1.0 + (p.overcorrection - 1.0) * (1.0 - q))
+        theta_d = self._steer.step(1.0 + (p.overcorrection - 1.0) * (1.0 - q), p.delay_s + p.delay_unaware_s * (1.0 - q))
         k = stiffness(th, p.stiffness_relaxed_Nm_rad, p.stiffness_active_Nm_rad, p.stiffness_tau_s)
         engage = 1.0 - math.exp(-th / p.stiffness_tau_s)
         feel = self.feel_Nm_rad * (1.0 + p.feel_error * (1.0 - q))

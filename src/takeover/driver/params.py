@@ -28,7 +28,8 @@ class DriverParams(BaseModel):
     damping_ratio: float = Field(0.5, gt=0, le=3, description="arm damping B_dr = 2 zeta sqrt(K J_dr) [-]")
     inertia_kgm2: float = Field(0.05, ge=0, le=0.5, description="arm inertia about the column J_dr [kg m^2]")
     # steering intention: two-point visual control
-    delay_s: float = Field(0.2, ge=0, le=1, description="perception-action delay [s]")
+    delay_s: float = Field(0.2, ge=0, le=1, description="perception-action delay when fully aware [s]")
+    delay_unaware_s: float = Field(0.0, ge=0, le=1, description="extra perception-action delay at zero awareness [s]")
     near_time_s: float = Field(0.5, gt=0, le=3, description="near point look-ahead time [s]")
     far_time_s: float = Field(2.0, gt=0, le=8, description="far point look-ahead time [s]")
     gain_far: float = Field(5.0, ge=0, le=100, description="k_f, far-point angle-rate gain [rad wheel / rad]")

@@ -15,7 +15,7 @@ Z_FIELDS = (
     "hands_on_s", "eyes_fraction", "awareness_tau_s", "stiffness_relaxed_Nm_rad",
     "stiffness_active_Nm_rad", "stiffness_tau_s", "damping_ratio", "inertia_kgm2", "delay_s",
     "gain_scale", "overcorrection", "feel_error", "remnant_Nm", "remnant_unaware_Nm",
-    "compliance", "haptic_gain", "haptic_tau_s",
+    "compliance", "haptic_gain", "haptic_tau_s", "delay_unaware_s",
 )
 
 
@@ -36,26 +36,27 @@ class PopulationSpec(BaseModel):
     """
 
     model_config = ConfigDict(extra="forbid", frozen=True)
-    hands_on_s: LogNormal = _ln(2.8, 0.5, 0.8, 10.0)
+    hands_on_s: LogNormal = _ln(3.0, 0.6, 0.8, 10.0)
     eyes_fraction: Normal = _n(0.45, 0.08, 0.2, 0.8)
     reaction_jitter_s: float = Field(0.1, ge=0, le=2, description="run-to-run SD of the reaction times [s]")
-    awareness_tau_s: LogNormal = _ln(1.5, 0.4, 0.3, 10.0)
+    awareness_tau_s: LogNormal = _ln(2.0, 0.54, 0.3, 10.0)
     stiffness_relaxed_Nm_rad: LogNormal = _ln(1.2, 0.4, 0.3, 2.4)
     stiffness_active_Nm_rad: LogNormal = _ln(6.0, 1.5, 3.0, 15.0)
     stiffness_tau_s: LogNormal = _ln(0.6, 0.2, 0.15, 3.0)
     damping_ratio: Normal = _n(0.5, 0.1, 0.2, 1.2)
     inertia_kgm2: Normal = _n(0.05, 0.01, 0.02, 0.1)
     delay_s: Normal = _n(0.18, 0.03, 0.1, 0.26)
+    delay_unaware_s: Normal = _n(0.3, 0.05, 0.1, 0.5)
     near_time_s: float = Field(0.5, gt=0, le=3, description="near point look-ahead [s]")
     far_time_s: float = Field(2.0, gt=0, le=8, description="far point look-ahead [s]")
     gain_far: float = Field(5.0, ge=0, le=100, description="nominal k_f [-]")
     gain_near: float = Field(1.0, ge=0, le=100, description="nominal k_n [-]")
     gain_int: float = Field(1.0, ge=0, le=100, description="nominal k_I [1/s]")
-    gain_scale: LogNormal = _ln(1.0, 0.15, 0.5, 2.0)
-    overcorrection: LogNormal = _ln(3.0, 0.6, 1.0, 8.0)
-    feel_error: Normal = _n(0.0, 0.2, -0.5, 1.0)
+    gain_scale: LogNormal = _ln(1.0, 0.08, 0.5, 2.0)
+    overcorrection: LogNormal = _ln(5.0, 0.4, 1.0, 10.0)
+    feel_error: Normal = _n(0.4, 0.05, 0.0, 1.0)
     remnant_Nm: LogNormal = _ln(0.05, 0.02, 0.0, 0.5)
-    remnant_unaware_Nm: LogNormal = _ln(0.3, 0.1, 0.0, 2.0)
+    remnant_unaware_Nm: LogNormal = _ln(0.2, 0.06, 0.0, 2.0)
     remnant_tau_s: float = Field(0.15, gt=0, le=2, description="remnant correlation time [s]")
     compliance: Normal = _n(0.5, 0.2, 0.0, 1.0)
     haptic_gain: LogNormal = _ln(6.0, 1.5, 0.5, 20.0)

@@ -3,11 +3,12 @@
 The driver looks at a near point and a far point on the centre of the lane it
 wants to be in and changes the desired steering-wheel angle as
 
-    d(theta_d)/dt = g (k_f dtheta_far/dt + k_n dtheta_near/dt + k_I theta_near)
+    d(theta_d)/dt = k_f dtheta_far/dt + g (k_n dtheta_near/dt + k_I theta_near)
 
 where ``theta_near``, ``theta_far`` are the points' visual angles from the
-heading, seen ``delay_s`` late, and ``g >= 1`` is the over-correction of a
-driver whose situation awareness has not yet recovered.
+heading, seen ``delay_s`` late (longer while unaware), and ``g >= 1`` is the
+over-correction of the lane-position (near-point) correction by a driver whose
+situation awareness has not yet recovered.
 """
 
 from __future__ import annotations
@@ -78,7 +79,8 @@ class TwoPointSteering:
         if len(self._buf) < n + 2:
             return self.theta_d  # not enough (delayed) history yet
         (n0, f0), (n1, f1) = self._buf[-2 - n], self._buf[-1 - n]
-        rate = gain_factor * (self.kf * (f1 - f0) / self.dt + self.kn * (n1 - n0) / self.dt + self.ki * n1)
+        # over-correction acts on the compensatory (near-point) part; anticipation is not amplified
+        rate = self.kf * (f1 - f0) / self.dt + gain_factor * (self.kn * (n1 - n0) / self.dt + self.ki * n1)
         rate = min(max(rate, -self.max_rate), self.max_rate)
         self.theta_d += rate * self.dt
         return self.theta_d
