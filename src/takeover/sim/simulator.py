@@ -56,14 +56,16 @@ def simulate(scenario: Scenario, strategy: str = "automation", driver: Driver | 
     noise_frac, noise_floor = cfg.sensors.torque_noise_frac, cfg.sensors.torque_noise_floor_Nm
     torque_h, t_hpt, engaged = 0.0, 0.0, True
     hands_on = attention = False
+    same_road = road is path or bool(np.array_equal(path.offset, road.offset))
+    noise = rng_sensor.standard_normal(n)  # same stream as one normal() per step, drawn at once
 
     for k in range(n):
         t = k * dt
         tor = t >= tor_t
         pr = path.project(s_state.x_m, s_state.Y_m, s_state.psi_rad)
-        rd = road.project(s_state.x_m, s_state.Y_m, s_state.psi_rad)
+        rd = pr if same_road else road.project(s_state.x_m, s_state.Y_m, s_state.psi_rad)
         kappa = path.curvature_at(pr.station_m + v * preview_t)
-        t_meas = torque_h + rng_sensor.normal(0.0, noise_floor + noise_frac * abs(torque_h))
+        t_meas = torque_h + (noise_floor + noise_frac * abs(torque_h)) * noise[k]
         meas = Measurement(
             t_s=t, tor_active=tor, torque_driver_Nm=t_meas,
             sw_angle_rad=s_state.sw_angle_rad, sw_rate_rad_s=s_state.sw_rate_rad_s,
