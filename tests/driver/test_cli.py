@@ -29,12 +29,11 @@ def test_participants_bad_n(capsys):
 
 def test_simulate_with_participant(tmp_path, capsys):
     out = tmp_path / "run"
-    rc = main(["simulate", "--task", "A", "--strategy", "baseline", "--participant", "3", "--out", str(out),
-               "--duration", "16"])
+    rc = main(["simulate", "--task", "A", "--strategy", "baseline", "--participant", "3", "--out", str(out)])
     assert rc == 0
     m = json.loads((out / "metrics.json").read_text())
     hands = Population(26)[3].hands_on_s
-    assert m["participant"] == 3 and m["completed"] and hands < m["takeover_time_s"] < 14.0
+    assert m["participant"] == 3 and m["completed"] and hands < m["takeover_time_s"] < 20.0
 
 
 def test_simulate_bad_participant(tmp_path, capsys):

@@ -49,10 +49,10 @@ def test_projection_on_circle(circle, s0, d, dpsi):
     x = (R - d) * np.sin(phi)
     y = R - (R - d) * np.cos(phi)
     pr = circle.project(x, y, phi + dpsi)
-    # 0.1 m chords on R = 190 m: sagitta 7e-6 m; along a chord an offset point's station
-    # scales by (R - d)/R, so it is off by at most |d|/R * ds/2
+    # 0.1 m chords on R = 190 m: sagitta 7e-6 m. A chord is turned by up to ds/R from the
+    # tangent at either end, so an offset d moves the foot point along it by at most |d| ds/R
     assert pr.lateral_error_m == pytest.approx(d, abs=2e-5)
-    assert pr.station_m == pytest.approx(s0, abs=abs(d) / R * 0.05 + 1e-5)
+    assert pr.station_m == pytest.approx(s0, abs=abs(d) / R * 0.1 + 1e-5)
     assert pr.heading_error_rad == pytest.approx(dpsi, abs=1e-5)
     assert pr.curvature_1_m == pytest.approx(1.0 / R, rel=1e-4)
 

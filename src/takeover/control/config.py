@@ -28,7 +28,9 @@ class ControllerConfig(BaseModel):
     nominal_speed_m_s: float = Field(10.0, gt=1.0, le=40.0, description="speed the MPC is built for [m/s]")
     vehicle: VehicleParams = Field(default_factory=VehicleParams, description="model the controller assumes")
     lane_mpc: LaneMPCParams = Field(default_factory=LaneMPCParams)
-    stiffness: StiffnessEstimatorParams = Field(default_factory=StiffnessEstimatorParams)
+    stiffness: StiffnessEstimatorParams = Field(
+        default_factory=lambda: StiffnessEstimatorParams(instruments="probe"),
+        description="arm-stiffness estimator; under the torque split only the probe is exogenous")
     assessment: AssessmentParams = Field(default_factory=AssessmentParams)
     authority: AuthorityParams = Field(default_factory=AuthorityParams)
     guidance: GuidanceMPCParams = Field(default_factory=GuidanceMPCParams)
@@ -41,7 +43,7 @@ class ControllerConfig(BaseModel):
 
     @model_validator(mode="after")
     def _probe_fits(self) -> "ControllerConfig":
-        if self.haptics.probe_enabled and probe_peak_rate_Nm_s(self.probe, self.haptics.probe_fade_s) >= 0.9 * self.guidance.rate_max_Nm_s:
+        if self.haptics.probe_enabled and self.haptics.probe_channel == "haptic" and probe_peak_rate_Nm_s(self.probe, self.haptics.probe_fade_s) >= 0.9 * self.guidance.rate_max_Nm_s:
             raise ValueError("probe: its peak rate amplitude_Nm (2 pi sum(frequencies_hz) + n / fade) must stay below "
                              "90 % of guidance.rate_max_Nm_s")
         return self

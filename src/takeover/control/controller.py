@@ -67,6 +67,7 @@ class TakeoverController:
         self._slew_step = h.slew_max_Nm_s * dt
         self._release_step = h.release_rate_Nm_s * dt
         self._probe_on = h.probe_enabled
+        self._probe_in_hpt = h.probe_channel == "haptic"
         self._probe_env_step = dt / h.probe_fade_s
         self._budget_steps = int(round(cfg.safety.takeover_budget_s / dt))
         self._xi = np.zeros(6)
@@ -95,6 +96,7 @@ class TakeoverController:
         self._t_hpt = 0.0
         self._t_a = 0.0
         self._probe = 0.0
+        self._probe_hpt = 0.0  # the part of the probe inside T_hpt
         self._probe_env = 0.0
         self._k = 0
         self.stiffness_estimate = None
@@ -112,7 +114,8 @@ class TakeoverController:
         if res.fallback:
             status.append("lane_mpc_fallback")
         t_h = g.torque_driver_Nm
-        est = self.estimator.update(t_h, g.sw_angle_rad, g.sw_rate_rad_s, self._t_a + self._t_hpt, g.hands_on)
+        est = self.estimator.update(t_h, g.sw_angle_rad, g.sw_rate_rad_s, self._t_a + self._t_hpt, g.hands_on,
+                                    self._probe)
         self.stiffness_estimate = est
         a = self.assessment.update(g.attention_high, g.hands_on, est.physical_high)
         theta_req = self._theta_per_kappa * float(g.kappa[0])
@@ -142,7 +145,7 @@ class TakeoverController:
             ctx.steps_since_tor = max(self._tor_steps, 0)
             ctx.torque_ref_Nm, ctx.torque_driver_Nm, ctx.sw_angle_rad = t_ref, t_h, g.sw_angle_rad
             ctx.share, ctx.hands_on, ctx.ability = share, a.hands_on, a.ability
-            ctx.prev_haptic_Nm, ctx.prev_automation_Nm = self._t_hpt - self._probe, self._t_a
+            ctx.prev_haptic_Nm, ctx.prev_automation_Nm = self._t_hpt - self._probe_hpt, self._t_a
             if takeover:
                 policy.step(ctx, dec)
                 if a.hands_on:
@@ -170,24 +173,28 @@ class TakeoverController:
             probe = self._probe_env * probe_torque(self._k * self.dt_s, self.config.probe) if self._probe_env else 0.0
         else:
             probe = 0.0
+        probe_hpt = probe if self._probe_in_hpt else 0.0
         # haptic torque: slew limit (phase 1 is already within its own rate bound), saturation
-        base_prev = self._t_hpt - self._probe
+        base_prev = self._t_hpt - self._probe_hpt
         base = t_hpt_target if bounded else slew(base_prev, t_hpt_target, step_max)
         if not math.isfinite(base):
             base = slew(base_prev, 0.0, step_max)
             status.append("output_fault")
         if base != t_hpt_target:
             status.append("haptic_rate_limited")
-        t_hpt = base + probe
+        t_hpt = base + probe_hpt
         c = clip(t_hpt, self._tmax)
         if c != t_hpt:
             status.append("haptic_saturated")
         t_hpt = c
-        # automation torque: eq. 3 on the applied haptic torque (less the probe), or as decided
+        # automation torque: eq. 3 on the applied haptic torque (less the probe), or as decided;
+        # the probe is never compensated, so the column moves with it
         if split and not g.torque_ok:  # no trustworthy T_H to compensate
             split, t_a_target = False, t_ref
         if split:
-            t_a_target = t_ref - t_h - (t_hpt - probe)
+            t_a_target = t_ref - t_h - (t_hpt - probe_hpt)
+        if not self._probe_in_hpt:
+            t_a_target += probe
         t_a = slew(self._t_a, t_a_target, step_max)
         if not math.isfinite(t_a):
             t_a = slew(self._t_a, t_ref if math.isfinite(t_ref) else 0.0, step_max)
@@ -198,7 +205,7 @@ class TakeoverController:
         if c != t_a:
             status.append("automation_saturated")
         t_a = c
-        self._t_hpt, self._t_a, self._probe = t_hpt, t_a, probe
+        self._t_hpt, self._t_a, self._probe, self._probe_hpt = t_hpt, t_a, probe, probe_hpt
         self._k += 1
         if self.mrm_request:
             status.append("mrm_request")

@@ -12,6 +12,8 @@
 
 from __future__ import annotations
 
+from typing import Literal
+
 from pydantic import BaseModel, ConfigDict, Field
 
 from takeover.control.types import Phase
@@ -28,7 +30,9 @@ class HapticsParams(BaseModel):
     exit_hold_s: float = Field(0.2, ge=0, le=5, description="alpha below the exit level this long ends phase 2 [s]")
     torque_max_Nm: float = Field(10.0, gt=0, le=20, description="|T_hpt| and |T_A| actuator limit [N m]")
     slew_max_Nm_s: float = Field(25.0, gt=0, le=1000, description="|dT/dt| limit on T_hpt and T_A outputs [N m/s]")
-    probe_enabled: bool = Field(True, description="add the stiffness probe (config.probe) to T_hpt while the haptics are on")
+    probe_enabled: bool = Field(True, description="add the stiffness probe (config.probe) while the haptics are on")
+    probe_channel: Literal["automation", "haptic"] = Field(
+        "automation", description="the probe is part of T_A ('automation') or of T_hpt ('haptic', the guidance cue)")
     probe_fade_s: float = Field(1.0, gt=0, le=10, description="the probe's amplitude fades in / out over this time [s]")
     release_rate_Nm_s: float = Field(2.5, gt=0, le=100, description="T_hpt and T_A fade to zero at completion at this rate [N m/s]")
 

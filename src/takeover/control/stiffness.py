@@ -99,6 +99,12 @@ class StiffnessEstimatorParams(BaseModel):
         description="what the torque input is: the hand torque a rim sensor reads ('interaction'), "
         "or the driver's applied torque of eq. 1 ('applied'; see takeover.control.stiffness_applied)",
     )
+    instruments: Literal["external", "probe"] = Field(
+        "external",
+        description="interaction model: instruments from the whole motor torque T_ext through a nominal wheel+arms "
+        "model ('external', for an open loop), or from the probe torque alone through the column without the arms "
+        "('probe', for a loop whose T_A compensates T_H, so that T_ext carries the driver's own torque)",
+    )
     k_threshold_Nm_rad: float = Field(2.5, ge=0, description="K1: physical state high above it [N m/rad]")
     forgetting: float = Field(0.96, gt=0.5, lt=1.0, description="forgetting factor per sample [-] (memory dt/(1-lam))")
     highpass_hz: float = Field(1.3, gt=0, le=10.0, description="high-pass corner removing the voluntary torque [Hz]")
@@ -269,8 +275,9 @@ class StiffnessEstimator:
             return
         self._isw, self._bsw, self._ksw = vehicle.isw_kgm2, vehicle.bsw_Nms_rad, vehicle.ksw_Nm_rad
         coeffs = highpass_sections(params.highpass_hz, self.dt_s, params.highpass_sections)
-        # filters: theta, theta_dot, T_ext, T_H, and the auxiliary model's theta, theta_dot
-        self._filters = [_HighPass(coeffs) for _ in range(6)]
+        # filters: theta, theta_dot, T_ext, T_H, the auxiliary model's theta, theta_dot, and the probe
+        self._filters = [_HighPass(coeffs) for _ in range(7)]
+        self._probe_instr = params.instruments == "probe"
         self._lam = params.forgetting
         self._ex_a = math.exp(-self.dt_s / params.excitation_window_s)
         self._aux = self._auxiliary_model(params, vehicle, self.dt_s)
@@ -281,12 +288,18 @@ class StiffnessEstimator:
 
     @staticmethod
     def _auxiliary_model(p: StiffnessEstimatorParams, v: VehicleParams, dt: float) -> tuple[float, ...]:
-        """Exact ZOH of the nominal wheel+arms system driven by ``T_ext`` alone (instruments)."""
-        m = v.isw_kgm2 + p.j_prior_kgm2
-        a = np.array([[0.0, 1.0, 0.0], [-(v.ksw_Nm_rad + p.k_initial_Nm_rad) / m, -(v.bsw_Nms_rad + p.b_prior_Nms_rad) / m, 1.0 / m], [0.0, 0.0, 0.0]])
+        """Exact ZOH of the nominal system that makes the instruments.
+
+        ``"external"``: wheel+arms driven by ``T_ext``. ``"probe"``: the column alone
+        driven by the probe (the split cancels the arms' torque on the column).
+        """
+        arms = p.instruments == "external"
+        m = v.isw_kgm2 + (p.j_prior_kgm2 if arms else 0.0)
+        k = v.ksw_Nm_rad + (p.k_initial_Nm_rad if arms else 0.0)
+        b = v.bsw_Nms_rad + (p.b_prior_Nms_rad if arms else 0.0)
+        a = np.array([[0.0, 1.0, 0.0], [-k / m, -b / m, 1.0 / m], [0.0, 0.0, 0.0]])
         e = expm(a * dt)
-        return (float(e[0, 0]), float(e[0, 1]), float(e[0, 2]), float(e[1, 0]), float(e[1, 1]), float(e[1, 2]),
-                1.0 / (v.ksw_Nm_rad + p.k_initial_Nm_rad))
+        return (float(e[0, 0]), float(e[0, 1]), float(e[0, 2]), float(e[1, 0]), float(e[1, 1]), float(e[1, 2]), 1.0 / k)
 
     # -- coordinates ----------------------------------------------------------------
     def _beta_from_physical(self, k: float, b: float, j: float) -> tuple[float, float, float]:
@@ -324,9 +337,9 @@ class StiffnessEstimator:
         self._n_upd = 0
         self._since_change_s = 0.0
 
-    def _start_filters(self, th: float, om: float, text: float, tq: float) -> None:
-        self._aux_th, self._aux_om = text * self._aux[6], 0.0
-        for f, x in zip(self._filters, (th, om, text, tq, self._aux_th, 0.0)):
+    def _start_filters(self, th: float, om: float, text: float, tq: float, u: float) -> None:
+        self._aux_th, self._aux_om = u * self._aux[6], 0.0
+        for f, x in zip(self._filters, (th, om, text, tq, self._aux_th, 0.0, u)):
             f.start(x)
         self._started = True
 
@@ -338,11 +351,13 @@ class StiffnessEstimator:
         sw_rate_rad_s: float,
         torque_external_Nm: float,
         hands_on: bool,
+        torque_probe_Nm: float = 0.0,
     ) -> StiffnessEstimate:
         """Process one sample; never raises, never returns NaN.
 
         ``torque_external_Nm`` is ``T_A + T_hpt`` held over the period that just
-        ended. A non-finite input skips the sample and restarts the filters.
+        ended, ``torque_probe_Nm`` the probe part of it (used by ``instruments =
+        "probe"`` only). A non-finite input skips the sample and restarts the filters.
         """
         p = self.params
         self._since_update_s += self.dt_s
@@ -350,10 +365,11 @@ class StiffnessEstimator:
         try:
             th, om = float(sw_angle_rad), float(sw_rate_rad_s)
             text, tq = float(torque_external_Nm), float(torque_driver_Nm)
+            u = float(torque_probe_Nm) if self._probe_instr else text
         except (TypeError, ValueError):
             th = math.nan
-        # x - x is 0 for finite x and NaN for NaN/inf: one test instead of four calls
-        if (th - th) + (om - om) + (text - text) + (tq - tq) != 0.0:
+        # x - x is 0 for finite x and NaN for NaN/inf: one test instead of five calls
+        if (th - th) + (om - om) + (text - text) + (tq - tq) + (u - u) != 0.0:
             self._started = False
             self._hands = hands
             return self._estimate(poor=True)
@@ -361,21 +377,23 @@ class StiffnessEstimator:
         om = _clip(om, p.rate_limit_rad_s)
         text = _clip(text, p.torque_limit_Nm)
         tq = _clip(tq, p.torque_limit_Nm)
+        u = _clip(u, p.torque_limit_Nm)
 
         if hands and not self._hands:
             self._restart_ls()
-            self._start_filters(th, om, text, tq)
+            self._start_filters(th, om, text, tq, u)
         self._hands = hands
         if not self._started:
-            self._start_filters(th, om, text, tq)
-        # auxiliary model: the wheel motion T_ext alone would cause (instrument)
+            self._start_filters(th, om, text, tq, u)
+        # auxiliary model: the wheel motion the exogenous torque u alone would cause (instrument)
         a = self._aux
         ath, aom = self._aux_th, self._aux_om
-        self._aux_th = a[0] * ath + a[1] * aom + a[2] * text
-        self._aux_om = a[3] * ath + a[4] * aom + a[5] * text
+        self._aux_th = a[0] * ath + a[1] * aom + a[2] * u
+        self._aux_om = a[3] * ath + a[4] * aom + a[5] * u
         f = self._filters
         x0, x1, x2, y = -f[0](th), -f[1](om), -f[2](text), f[3](tq)
         z0, z1 = -f[4](self._aux_th), -f[5](self._aux_om)
+        z2 = -f[6](u) if self._probe_instr else x2
         e = self._ex_a
         self._ex_ms = e * self._ex_ms + (1.0 - e) * z0 * z0
         self._ex_fast = 0.7 * self._ex_fast + 0.3 * z0 * z0  # ~50 ms window, sets the forgetting
@@ -409,10 +427,9 @@ class StiffnessEstimator:
             self._since_change_s = 0.0
             # a change of K at theta != theta_eq steps the arm torque like a step of V:
             # restart the filters so that step does not ring through them
-            self._start_filters(th, om, text, tq)
+            self._start_filters(th, om, text, tq, u)
             self._res_fast = self._res_ms
             return self._estimate(poor=False)
-        z2 = x2
         R[0] = lam * R[0] + z0 * x0 + lam1 * r0[0]
         R[1] = lam * R[1] + z0 * x1
         R[2] = lam * R[2] + z0 * x2

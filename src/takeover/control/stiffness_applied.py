@@ -132,12 +132,14 @@ class AppliedStiffnessEstimator:
         sw_rate_rad_s: float,
         torque_external_Nm: float,
         hands_on: bool,
+        torque_probe_Nm: float = 0.0,
     ) -> StiffnessEstimate:
         """Process one sample; never raises, never returns NaN.
 
         ``torque_driver_Nm`` is the driver's applied torque ``T_H`` and
         ``torque_external_Nm`` the motor torque on the column (0 on eq. 1's own data);
-        ``sw_rate_rad_s`` is not used (the rate comes from the angle samples).
+        ``sw_rate_rad_s`` and ``torque_probe_Nm`` are not used (the rate comes from the
+        angle samples; the interface is shared with the interaction model).
         """
         p = self.params
         self._since_upd += 1

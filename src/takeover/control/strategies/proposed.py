@@ -30,7 +30,7 @@ class ProposedStrategy(Strategy):
         dt = config.control_period_s
         self.alpha3 = config.authority.alpha3
         g = config.guidance
-        if config.haptics.probe_enabled:
+        if config.haptics.probe_enabled and config.haptics.probe_channel == "haptic":
             # leave the probe's share of the haptic rate budget (the sum stays within the bound)
             from takeover.control.config import probe_peak_rate_Nm_s
 
