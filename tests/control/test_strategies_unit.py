@@ -123,3 +123,39 @@ def test_completion_then_fade_out_without_steps(strategy):
     hp = np.array([c.torque_haptic_Nm for c in after])
     assert np.all(np.abs(np.diff(ta)) <= 2.5 * DT + 1e-9) and np.all(np.abs(np.diff(hp)) <= 2.5 * DT + 0.2 * DT + 1e-9)
     assert ta[-1] == 0.0 and abs(hp[-1]) < 1e-12
+
+
+def test_mrm_with_the_driver_on_the_wheel_stops_cancelling_T_H():
+    # attention never high: ability at most MEDIUM, alpha_ref 0.6, the takeover cannot complete
+    ctrl = TakeoverController(ControllerConfig(safety={"takeover_budget_s": 2.0}), "proposed")
+    run(ctrl, [meas(k, tor=False, hands=False, att=False) for k in range(50)])
+    cmds = run(ctrl, [meas(50 + k, att=False, th=2.0) for k in range(400)])
+    first = next(i for i, c in enumerate(cmds) if "mrm_request" in c.status)
+    assert first == 101  # budget of 100 periods after the first TOR period
+    before = cmds[first - 1]
+    assert abs(before.torque_automation_Nm - (before.torque_ref_Nm - 2.0 - before.torque_haptic_Nm)) < 0.5
+    late = cmds[first + 100:]
+    assert all({"mrm_request", "mrm_driver_on_wheel"} <= c.status for c in late)
+    # lane keeping on its own torque, haptics off, no takeover
+    for c in late:
+        assert abs(c.torque_automation_Nm - c.torque_ref_Nm) < 1e-9
+        assert c.torque_haptic_Nm == 0.0 and c.alpha_ref == 0.0 and not c.takeover_complete
+    # slew-limited transition, no step
+    ta = np.array([c.torque_automation_Nm for c in cmds])
+    assert np.max(np.abs(np.diff(ta))) <= 25.0 * DT + 1e-9
+
+
+def test_probe_is_part_of_T_A_by_default_and_of_T_hpt_on_request():
+    for channel in ("automation", "haptic"):
+        ctrl = TakeoverController(ControllerConfig(haptics={"probe_channel": channel}), "proposed")
+        run(ctrl, [meas(k, tor=False, hands=False, att=False) for k in range(50)])
+        seen = 0
+        for k in range(50, 200):
+            prev_hpt = ctrl._t_hpt
+            c = ctrl.step(meas(k, th=1.0))
+            if ctrl._probe != 0.0:
+                seen += 1
+                assert ctrl._probe_hpt == (ctrl._probe if channel == "haptic" else 0.0)
+            if c.phase == Phase.GUIDANCE:
+                assert abs(c.torque_haptic_Nm - prev_hpt) <= 10.0 * DT + 1e-12
+        assert seen > 50

@@ -121,4 +121,16 @@ def test_full_objective_at_shipped_optimum_reproduces_summary():
     spec = PopulationSpec.model_validate(shipped["spec"])
     trials = cal.run_trials(spec, cfg)
     s = cal.summarise(trials, cal.read_baseline_csv(), cfg.tasks)
-    assert np.isclose(cal.objective_value(s), shipped["calibration"]["objective"], rtol=0, atol=1e-12)
+    assert np.isclose(cal.objective_value(s, cfg.takeover_time_tasks), shipped["calibration"]["objective"], rtol=0, atol=1e-12)
+
+
+def test_objective_counts_takeover_time_only_of_the_named_tasks():
+    paper = cal.read_baseline_csv()
+    trials = paper.to_dict("records")
+    for r in trials:
+        if r["task"] == "B":
+            r["takeover_time_s"] *= 0.7  # B far off, A exact
+    s = cal.summarise(trials, paper, ("A", "B"))
+    assert cal.objective_value(s, ("A",)) == pytest.approx(0.0, abs=1e-12)
+    assert cal.objective_value(s, ("A", "B")) > 1.0
+    assert cal.objective_value(s) == cal.objective_value(s, ("A", "B"))

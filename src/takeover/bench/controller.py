@@ -24,10 +24,13 @@ class _Recorder(TakeoverController):
     def __init__(self, *a, **kw):
         super().__init__(*a, **kw)
         self.log: list[Measurement] = []
+        self.phases: list[int] = []
 
     def step(self, m: Measurement):
         self.log.append(copy.copy(m))
-        return super().step(m)
+        cmd = super().step(m)
+        self.phases.append(int(cmd.phase))
+        return cmd
 
 
 def record_measurements(strategy: str, task: str = "A", participant: int = 1, seed: int = 0,
@@ -43,6 +46,10 @@ def record_measurements(strategy: str, task: str = "A", participant: int = 1, se
     rec = _Recorder(cfg.controller.model_copy(update={"nominal_speed_m_s": sc.speed_m_s}), strategy)
     driver = Population(max(participant, 2), 0).make_driver(participant)
     simulate(sc, strategy, driver=driver, seed=seed, config=cfg, duration_s=until_s, controller=rec)
+    if strategy == "proposed":  # replay only up to shortly after the haptic phases end
+        active = [i for i, ph in enumerate(rec.phases) if ph]
+        if active:
+            return rec.log[: active[-1] + 50]
     return rec.log
 
 

@@ -9,17 +9,21 @@ Timing rules (all counted in control periods, never from the time stamps):
   before the cognitive state counts as high; it drops to low once attention
   has been low continuously for ``attention_off_s``.
 * ``hands_on`` is debounced the same way (``hands_on_s`` / ``hands_off_s``).
-* the physical state is high while the hands are on (debounced) and the
-  stiffness estimate has exceeded ``K1`` (the estimator's ``physical_high``)
-  for ``physical_on_s``; it drops after ``physical_off_s`` below ``K1``.
+* physical state, ``physical_mode = "threshold"``: high while the hands are on
+  (debounced) and the stiffness estimate has exceeded ``K1`` (the estimator's
+  ``physical_high``) for ``physical_on_s``; it drops after ``physical_off_s``
+  below ``K1``. ``"evidence"`` (default): latched on conclusive stiffness
+  evidence or the grip, see :mod:`takeover.control.physical_state`.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Literal
 
 from pydantic import BaseModel, ConfigDict, Field
 
+from takeover.control.physical_state import PhysicalState, PhysicalStateParams
 from takeover.control.types import Ability
 
 __all__ = ["AssessmentParams", "Debounce", "AssessmentState", "DriverAssessment", "control_ability"]
@@ -35,6 +39,12 @@ class AssessmentParams(BaseModel):
     hands_off_s: float = Field(0.2, ge=0, le=5, description="hands missing this long count as off [s]")
     physical_on_s: float = Field(0.2, ge=0, le=5, description="K above K1 this long makes the physical state high [s]")
     physical_off_s: float = Field(0.5, ge=0, le=5, description="K below K1 this long makes it low again [s]")
+    physical_mode: Literal["evidence", "threshold"] = Field(
+        "evidence", description="physical state from conclusive stiffness evidence or grip ('evidence'), "
+        "or from the estimate against K1 alone ('threshold')")
+    physical: PhysicalStateParams = Field(default_factory=PhysicalStateParams,
+                                          description="rules of physical_mode = 'evidence'")
+    k1_Nm_rad: float = Field(2.5, ge=0, le=50, description="K1: physical state high above it [N m/rad]")
 
 
 def control_ability(cognitive_high: bool, physical_high: bool) -> Ability:
@@ -92,6 +102,8 @@ class DriverAssessment:
 
     def __init__(self, params: AssessmentParams, dt_s: float):
         self.params = params
+        self.physical = PhysicalState(params.physical, params.k1_Nm_rad, dt_s)
+        self._evidence = params.physical_mode == "evidence"
         self._att = Debounce(_steps(params.attention_on_s, dt_s), _steps(params.attention_off_s, dt_s))
         self._hands = Debounce(_steps(params.hands_on_s, dt_s), _steps(params.hands_off_s, dt_s))
         self._phys = Debounce(_steps(params.physical_on_s, dt_s), _steps(params.physical_off_s, dt_s))
@@ -101,13 +113,34 @@ class DriverAssessment:
         self._att.reset()
         self._hands.reset()
         self._phys.reset()
+        self.physical.reset()
         self.state = AssessmentState()
 
-    def update(self, attention_high: bool, hands_on: bool, stiffness_high: bool) -> AssessmentState:
-        """One period: raw DMS / hands signals and the estimator's ``physical_high``."""
+    def update(self, attention_high: bool, hands_on: bool, stiffness_high: bool, estimate=None,
+               torque_driver_Nm: float = 0.0, share: float = 0.0) -> AssessmentState:
+        """One period: raw DMS / hands signals and the estimator's ``physical_high``.
+
+        In ``"evidence"`` mode, pass the :class:`~takeover.control.stiffness.StiffnessEstimate`,
+        the measured ``T_H`` and the driver's share; without ``estimate`` the threshold rule applies.
+        """
+        self.update_dms(attention_high, hands_on)
+        return self.update_physical(stiffness_high, estimate, torque_driver_Nm, share)
+
+    def update_dms(self, attention_high: bool, hands_on: bool) -> AssessmentState:
+        """First half of :meth:`update`: the debounced attention and hands (ability not yet updated)."""
         s = self.state
         s.cognitive_high = self._att.update(bool(attention_high))
         s.hands_on = self._hands.update(bool(hands_on))
-        s.physical_high = s.hands_on and self._phys.update(bool(stiffness_high))
+        return s
+
+    def update_physical(self, stiffness_high: bool, estimate=None, torque_driver_Nm: float = 0.0,
+                        share: float = 0.0) -> AssessmentState:
+        """Second half of :meth:`update`: the physical state and the ability."""
+        s = self.state
+        if self._evidence and estimate is not None:
+            s.physical_high = self.physical.update(s.hands_on, estimate.k_Nm_rad, estimate.k_std_Nm_rad,
+                                                   estimate.poor_excitation, torque_driver_Nm, share)
+        else:
+            s.physical_high = s.hands_on and self._phys.update(bool(stiffness_high))
         s.ability = control_ability(s.cognitive_high, s.physical_high)
         return s

@@ -117,10 +117,11 @@ class TakeoverController:
         est = self.estimator.update(t_h, g.sw_angle_rad, g.sw_rate_rad_s, self._t_a + self._t_hpt, g.hands_on,
                                     self._probe)
         self.stiffness_estimate = est
-        a = self.assessment.update(g.attention_high, g.hands_on, est.physical_high)
+        a = self.assessment.update_dms(g.attention_high, g.hands_on)
         theta_req = self._theta_per_kappa * float(g.kappa[0])
         share, fallback = driver_share(t_h, t_ref, self.config.authority.min_torque_ref_Nm, a.hands_on,
                                        g.sw_angle_rad - theta_req, self.config.authority.angle_band_rad)
+        self.assessment.update_physical(est.physical_high, est, t_h, share)
 
         tor = g.tor_active
         self._tor_steps = self._tor_steps + 1 if tor else -1
@@ -158,6 +159,11 @@ class TakeoverController:
             alpha = min(alpha_ref, share)
             t_hpt_target, t_a_target = dec.torque_haptic_Nm, dec.torque_automation_Nm
             split, bounded = dec.split, dec.rate_bounded
+            if self.mrm_request and a.hands_on:
+                # budget spent with the driver on the wheel: keep the lane without cancelling T_H,
+                # so the automation no longer fights a driver who holds the wheel
+                split, t_a_target = False, t_ref
+                status.append("mrm_driver_on_wheel")
             if takeover and self.completion.update(alpha):
                 self.complete = True
                 status.append("takeover_complete")

@@ -81,11 +81,13 @@ class CalibrationConfig(BaseModel):
     study_seed: int = Field(0, ge=0, description="study seed of the trial seeds (default: a default study's)")
     tasks: tuple[str, ...] = Field(("A", "B"), min_length=1, description="tasks to fit")
     strategy: str = Field("baseline", description="strategy the paper's data were taken with")
-    awareness_grid_s: tuple[float, ...] = Field((1.6, 2.4), min_length=1, description="grid of awareness_tau means [s]")
-    overcorrection_grid: tuple[float, ...] = Field((4.0, 5.5), min_length=1, description="grid of over-correction means [-]")
-    feel_error_grid: tuple[float, ...] = Field((0.25, 0.45), min_length=1, description="grid of wheel-feel error means at hands-on [-]")
-    start_hands_on_s: tuple[float, float] = Field((3.0, 0.6), description="Nelder-Mead start: hands-on mean, SD [s]")
-    max_evals: int = Field(14, ge=1, le=400, description="Nelder-Mead objective evaluations at most")
+    takeover_time_tasks: tuple[str, ...] = Field(
+        ("A",), description="tasks whose takeover-time mean and SD enter the objective (docs/deviations.md, H6)")
+    awareness_grid_s: tuple[float, ...] = Field((1.6,), min_length=1, description="grid of awareness_tau means [s]")
+    overcorrection_grid: tuple[float, ...] = Field((5.0, 5.5), min_length=1, description="grid of over-correction means [-]")
+    feel_error_grid: tuple[float, ...] = Field((0.35, 0.45), min_length=1, description="grid of wheel-feel error means at hands-on [-]")
+    start_hands_on_s: tuple[float, float] = Field((3.3, 0.45), description="Nelder-Mead start: hands-on mean, SD [s]")
+    max_evals: int = Field(10, ge=1, le=400, description="Nelder-Mead objective evaluations at most")
     workers: int = Field(2, ge=1, le=8, description="worker processes (1 = in-process)")
 
     @field_validator("strategy")
@@ -210,15 +212,21 @@ def summarise(trials: list[dict], paper: pd.DataFrame, tasks) -> dict:
     return out
 
 
-def objective_value(summary: dict) -> float:
-    """Weighted squared relative errors of the across-participant statistics."""
+def objective_value(summary: dict, takeover_time_tasks=None) -> float:
+    """Weighted squared relative errors of the across-participant statistics.
+
+    ``takeover_time_tasks`` (default: every task of ``summary``) are the tasks
+    whose takeover-time mean and SD enter; the SDs of wheel angle and yaw rate
+    and never-completed trials count in every task.
+    """
     f = 0.0
-    for row in summary.values():
+    for task, row in summary.items():
         tt = row["takeover_time_s"]
         if not np.isfinite(tt["sim_mean"]):
             return 1e6
-        f += _W_TT_MEAN * (tt["sim_mean"] / tt["paper_mean"] - 1.0) ** 2
-        f += _W_TT_SD * (tt["sim_sd"] / tt["paper_sd"] - 1.0) ** 2
+        if takeover_time_tasks is None or task in takeover_time_tasks:
+            f += _W_TT_MEAN * (tt["sim_mean"] / tt["paper_mean"] - 1.0) ** 2
+            f += _W_TT_SD * (tt["sim_sd"] / tt["paper_sd"] - 1.0) ** 2
         for m in SHAPE_METRICS:
             f += _W_SHAPE * (row[m]["sim_mean"] / row[m]["paper_mean"] - 1.0) ** 2
         f += _W_INCOMPLETE * row["incomplete"]
@@ -240,7 +248,7 @@ def calibrate(cfg: CalibrationConfig | None = None, base: PopulationSpec | None 
         def evaluate(x) -> tuple[float, dict, list[dict]]:
             trials = run_trials(apply_hyper(base, x), cfg, pool)
             summ = summarise(trials, paper, cfg.tasks)
-            f = objective_value(summ)
+            f = objective_value(summ, cfg.takeover_time_tasks)
             history.append({"x": [float(v) for v in x], "objective": f})
             if log:
                 log(f"eval {len(history):3d}  x={np.round(x, 3).tolist()}  f={f:.4f}")

@@ -122,8 +122,12 @@ def calibration_markdown(result: CalibrationResult, cfg: CalibrationConfig) -> s
         f"{math.degrees(ss.sw_angle_rad):.1f} deg and {math.degrees(ss.yaw_rate_rad_s):.2f} deg/s).",
         "The hands-off seconds at the start of each window (T_H = 0, then the full curve torque)",
         "also set a floor on the SD of T_H in Task A of about 1.5 N m against the paper's 0.6 N m.",
-        "Only the takeover-time distribution and the across-participant means of the SDs of wheel",
+        "Only the takeover-time distribution (of the tasks in `takeover_time_tasks`: "
+        f"{', '.join(cfg.takeover_time_tasks)}) and the across-participant means of the SDs of wheel",
         "angle and yaw rate enter the objective (`takeover.driver.calibration.objective_value`).",
+        "Task B's takeover time is reported, not fitted: it ends when the completion rule's 1.5 s",
+        "hold fits into the lane change's counter-steer phase, which no hands-on time changes",
+        "(docs/deviations.md, H6).",
         "",
     ]
     return "\n".join(lines)

@@ -42,7 +42,7 @@ class PopulationSpec(BaseModel):
     awareness_tau_s: LogNormal = _ln(2.0, 0.54, 0.3, 10.0)
     stiffness_relaxed_Nm_rad: LogNormal = _ln(1.2, 0.4, 0.3, 2.4)
     stiffness_active_Nm_rad: LogNormal = _ln(6.0, 1.5, 3.0, 15.0)
-    stiffness_tau_s: LogNormal = _ln(0.6, 0.2, 0.15, 3.0)
+    stiffness_tau_s: LogNormal = _ln(0.6, 0.1, 0.15, 3.0)
     damping_ratio: Normal = _n(0.5, 0.1, 0.2, 1.2)
     inertia_kgm2: Normal = _n(0.05, 0.01, 0.02, 0.1)
     delay_s: Normal = _n(0.18, 0.03, 0.1, 0.26)
