@@ -78,3 +78,74 @@ def test_other_strategies_run_on_task_a(strategy):
     done = bool(c["takeover_complete"].any())
     assert done == (strategy != "automation")
     assert np.all(np.abs(c["torque_automation_Nm"]) <= 10) and np.all(np.abs(c["torque_haptic_Nm"]) <= 10)
+
+
+class _TrueStiffness:
+    """Wraps a synthetic driver and records the arm stiffness it applies (hidden from the controller)."""
+
+    def __init__(self, driver):
+        self.driver, self.k = driver, []
+
+    def reset(self, scenario, rng):
+        self.k = []
+        self.driver.reset(scenario, rng)
+
+    def step(self, obs):
+        act = self.driver.step(obs)
+        self.k.append(act.hands.stiffness_Nm_rad if act.hands_on else np.nan)
+        return act
+
+
+@pytest.fixture(scope="module")
+def population_runs():
+    from takeover.control.config import ControllerConfig
+    from takeover.control.controller import TakeoverController
+    from takeover.driver.population import DEFAULT_SEED, Population
+    from takeover.study.trials import trial_seed
+
+    pop = Population(26, DEFAULT_SEED)
+    out = {}
+    for task in ("A", "B"):
+        sc = load_scenario(task)
+        for i in range(1, 27):
+            drv = _TrueStiffness(pop.make_driver(i))
+            ctrl = TakeoverController(ControllerConfig(), "proposed")
+            phys = []
+            step = ctrl.step
+
+            def rec(m, step=step, ctrl=ctrl, phys=phys):
+                c = step(m)
+                phys.append(ctrl.assessment.state.physical_high)
+                return c
+
+            ctrl.step = rec
+            c = simulate(sc, "proposed", driver=drv, seed=trial_seed(0, task, i), controller=ctrl).columns
+            k_true = np.r_[np.nan, drv.k]  # row k: the stiffness acting over the period ending at t_k
+            out[task, i] = (sc, c, np.array(phys), k_true[: len(phys)])
+    return out
+
+
+@pytest.mark.parametrize("task", ["A", "B"])
+def test_proposed_completes_with_the_synthetic_population(population_runs, task):
+    runs = [population_runs[task, i] for i in range(1, 27)]
+    done = [bool(c["takeover_complete"].any()) for _, c, _, _ in runs]
+    assert sum(done) >= 24
+    for sc, c, _, _ in runs:
+        if c["takeover_complete"].any():  # within the 20 s budget, so before any MRM request
+            assert c["t_s"][np.argmax(c["takeover_complete"])] - sc.tor_time_s < 20.0
+
+
+@pytest.mark.parametrize("task", ["A", "B"])
+def test_physical_state_agrees_with_the_true_stiffness(population_runs, task):
+    agree = n = 0
+    for i in range(1, 27):
+        _, c, phys, k_true = population_runs[task, i]
+        hands = c["hands_on"].astype(bool)
+        ho = int(np.argmax(hands))
+        done = np.flatnonzero(c["takeover_complete"])
+        end = done[0] if done.size else len(hands)
+        idx = np.arange(len(hands))
+        m = (idx >= ho + 50) & (idx < end) & hands & np.isfinite(k_true)
+        agree += int(np.sum(phys[m] == (k_true[m] > 2.5)))
+        n += int(m.sum())
+    assert n > 1000 and agree / n >= 0.9
