@@ -42,7 +42,8 @@ def test_count_hand_made_sequence():
 
 
 @settings(max_examples=40, deadline=None)
-@given(st.lists(st.floats(-30, 30), min_size=3, max_size=200), st.floats(0.5, 10))
+# values on a 1/8 deg grid: shifting by 7 deg is then exact, so ties at the gap stay ties
+@given(st.lists(st.integers(-240, 240).map(lambda k: k / 8.0), min_size=3, max_size=200), st.floats(0.5, 10))
 def test_larger_gap_never_counts_more(values, gap):
     x = np.array(values)
     assert count_reversals(x, gap * 2) <= count_reversals(x, gap)
