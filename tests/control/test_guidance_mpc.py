@@ -25,7 +25,7 @@ def _osqp_solve(mpc, f, lb, ub, blo, bup):
     prob = osqp.OSQP()
     prob.setup(sp.csc_matrix(np.triu(mpc.H)), f, A, np.concatenate([lb, blo]), np.concatenate([ub, bup]),
                eps_abs=1e-12, eps_rel=1e-12, max_iter=200000, polishing=True, verbose=False)
-    return prob.solve().x
+    return prob.solve(raise_error=True).x
 
 
 def test_matches_osqp_on_500_random_problems():

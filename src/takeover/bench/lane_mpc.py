@@ -90,7 +90,7 @@ def _bench_osqp(mpc: LaneKeepingMPC, xi_seq, k_seq, n_solves: int) -> dict:
         lo, hi = np.concatenate([lb, blo]), np.concatenate([ub, bup])
         sw.start()
         solver.update(q=f, l=lo, u=hi)
-        res = solver.solve()
+        res = solver.solve(raise_error=False)
         sw.stop()
         x = res.x
         prev = float(x[0]) if x is not None and np.isfinite(x[0]) else prev
