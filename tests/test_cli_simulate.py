@@ -1,7 +1,6 @@
 """``takeover simulate``: outputs, and one-line errors that leave no partial files."""
 
 import json
-import os
 import shutil
 import subprocess
 import sys
@@ -125,23 +124,13 @@ def test_crash_while_writing_metrics_keeps_old_file(tmp_path, monkeypatch, capsy
     out = tmp_path / "out"
     out.mkdir()
     (out / "metrics.json").write_text(GOOD_METRICS)
-    real_fdopen = os.fdopen
+    real_write_text = Path.write_text
 
-    class Dying:
-        def __init__(self, f):
-            self.f = f
+    def dying_write_text(self, text, *a, **kw):
+        real_write_text(self, text[: len(text) // 2], *a, **kw)
+        raise OSError(28, "No space left on device")
 
-        def __enter__(self):
-            return self
-
-        def __exit__(self, *exc):
-            self.f.close()
-
-        def write(self, text):
-            self.f.write(text[: len(text) // 2])
-            raise OSError(28, "No space left on device")
-
-    monkeypatch.setattr("takeover.io.files.os.fdopen", lambda fd, mode: Dying(real_fdopen(fd, mode)))
+    monkeypatch.setattr("takeover.io.files.Path.write_text", dying_write_text)
     rc, _, err = _run(capsys, "--task", "A", "--out", out, "--duration", 1)
     _assert_one_line_error(rc, err, "metrics.json: No space left on device")
     assert (out / "metrics.json").read_text() == GOOD_METRICS

@@ -5,11 +5,13 @@ from __future__ import annotations
 import json
 import os
 import tempfile
+from collections.abc import Iterator
+from contextlib import contextmanager
 from pathlib import Path
 
 from takeover.errors import ConfigError
 
-__all__ = ["prepare_out_dir", "atomic_write_text", "atomic_write_json"]
+__all__ = ["prepare_out_dir", "atomic_path", "atomic_write_text", "atomic_write_bytes", "atomic_write_json"]
 
 
 def prepare_out_dir(path: str | os.PathLike, field: str = "out") -> Path:
@@ -25,20 +27,41 @@ def prepare_out_dir(path: str | os.PathLike, field: str = "out") -> Path:
     return p
 
 
-def atomic_write_text(path: str | os.PathLike, text: str) -> None:
-    """Write via a temporary file in the same directory, then rename."""
+@contextmanager
+def atomic_path(path: str | os.PathLike, fsync: bool = False) -> Iterator[Path]:
+    """Yield a temporary path beside ``path``; rename it onto ``path`` on success.
+
+    The temporary name keeps the suffix (writers such as matplotlib pick the
+    format from it). On any error it is removed and ``path`` is left untouched.
+    """
     path = Path(path)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    fd, name = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp" + path.suffix)
+    os.close(fd)
+    tmp = Path(name)
     try:
-        with os.fdopen(fd, "w") as f:
-            f.write(text)
+        yield tmp
+        if fsync:
+            with open(tmp, "rb") as f:
+                os.fsync(f.fileno())
         os.replace(tmp, path)
     except BaseException as e:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        if isinstance(e, OSError) and e.filename is None:
+        if tmp.exists():
+            tmp.unlink()
+        if isinstance(e, OSError) and e.filename in (None, name):
             e.filename = str(path)  # name the output, not the temporary file
         raise
+
+
+def atomic_write_text(path: str | os.PathLike, text: str) -> None:
+    """Write via a temporary file in the same directory, then rename."""
+    with atomic_path(path) as tmp:
+        tmp.write_text(text)
+
+
+def atomic_write_bytes(path: str | os.PathLike, data: bytes, fsync: bool = False) -> None:
+    """Bytes version of :func:`atomic_write_text`."""
+    with atomic_path(path, fsync=fsync) as tmp:
+        tmp.write_bytes(data)
 
 
 def atomic_write_json(path: str | os.PathLike, obj) -> None:

@@ -10,7 +10,7 @@ from pathlib import Path
 
 import numpy as np
 
-__all__ = ["plot_time_series", "plot_boxes", "plot_paths", "BOX_LABELS"]
+__all__ = ["plot_time_series", "plot_boxes", "plot_paths", "pyplot", "BOX_LABELS"]
 
 BOX_LABELS = {
     "takeover_time_s": "takeover time [s]", "torque_sd_Nm": "SD of driver torque [N m]",
@@ -18,7 +18,8 @@ BOX_LABELS = {
 }
 
 
-def _plt():
+def pyplot():
+    """matplotlib.pyplot on the non-interactive Agg backend (no display needed)."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -32,7 +33,7 @@ def _save(fig, stem: Path) -> Path:
     png = stem.with_suffix(".png")
     fig.savefig(png, dpi=100)
     fig.savefig(stem.with_suffix(".pdf"))
-    _plt().close(fig)
+    pyplot().close(fig)
     return png
 
 
@@ -40,7 +41,7 @@ def plot_time_series(traces: Mapping[str, Mapping[str, np.ndarray]], stem: Path,
                      tor_time_s: float | None = None) -> Path:
     """One column per strategy: path, alpha_ref/alpha, haptic torque, driver and
     automation torque, steering-wheel angle, yaw rate (Fig. 4 of the paper)."""
-    plt = _plt()
+    plt = pyplot()
     names = list(traces)
     fig, ax = plt.subplots(6, len(names), figsize=(5.2 * len(names), 12), sharex="row",
                            squeeze=False, constrained_layout=True)
@@ -76,7 +77,7 @@ def plot_time_series(traces: Mapping[str, Mapping[str, np.ndarray]], stem: Path,
 def plot_boxes(df, task: str, strategies: Iterable[str], stem: Path,
                metrics: Iterable[str] = tuple(BOX_LABELS)) -> Path:
     """Box plots of the paper's four metrics per strategy for one task (Figs. 5-6)."""
-    plt = _plt()
+    plt = pyplot()
     strategies, metrics = list(strategies), list(metrics)
     d = df[df["task"] == task]
     fig, ax = plt.subplots(1, len(metrics), figsize=(3.2 * len(metrics), 3.6), constrained_layout=True)
@@ -95,7 +96,7 @@ def plot_paths(paths: Mapping[str, Iterable[Path]], stem: Path, lane_lines_m: It
     """
     import pyarrow.parquet as pq
 
-    plt = _plt()
+    plt = pyplot()
     names, lane_lines_m = list(paths), list(lane_lines_m)
     fig, ax = plt.subplots(1, len(names), figsize=(5.2 * len(names), 3.6), sharey=True,
                            squeeze=False, constrained_layout=True)

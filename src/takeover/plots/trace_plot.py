@@ -6,16 +6,15 @@ from pathlib import Path
 
 import numpy as np
 
+from takeover.io.files import atomic_path
+from takeover.plots.study_plots import pyplot
+
 __all__ = ["plot_trace"]
 
 
 def plot_trace(cols: dict[str, np.ndarray], path: str | Path, title: str = "") -> None:
     """Path, lateral error, steering angle, torques, authority and yaw rate vs time."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
+    plt = pyplot()
     t = cols["t_s"]
     fig, ax = plt.subplots(3, 2, figsize=(11, 8), constrained_layout=True)
     a = ax[0, 0]
@@ -48,8 +47,8 @@ def plot_trace(cols: dict[str, np.ndarray], path: str | Path, title: str = "") -
             a.axvline(t[tor[0]], color="k", lw=0.6, ls=":")
     if title:
         fig.suptitle(title)
-    path = Path(path)
-    tmp = path.with_name(path.stem + ".tmp" + path.suffix)
-    fig.savefig(tmp, dpi=110)
-    plt.close(fig)
-    tmp.replace(path)
+    try:
+        with atomic_path(path) as tmp:
+            fig.savefig(tmp, dpi=110)
+    finally:
+        plt.close(fig)

@@ -4,9 +4,10 @@ from __future__ import annotations
 
 import json
 import os
-from pathlib import Path
 
 import numpy as np
+
+from takeover.io.files import atomic_path
 
 __all__ = ["TRACE_COLUMNS", "Trace"]
 
@@ -57,16 +58,10 @@ class Trace:
         import pyarrow as pa
         import pyarrow.parquet as pq
 
-        path = Path(path)
         table = pa.table(self.columns)
         table = table.replace_schema_metadata({b"takeover": json.dumps(self.meta, default=str).encode()})
-        tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
-        try:
+        with atomic_path(path) as tmp:
             pq.write_table(table, tmp)
-            os.replace(tmp, path)
-        finally:
-            if tmp.exists():
-                tmp.unlink()
 
     @classmethod
     def from_parquet(cls, path: str | os.PathLike) -> "Trace":

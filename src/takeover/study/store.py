@@ -12,7 +12,7 @@ import os
 from pathlib import Path
 
 from takeover.errors import ConfigError
-from takeover.io.files import atomic_write_json, prepare_out_dir
+from takeover.io.files import atomic_write_bytes, atomic_write_json, prepare_out_dir
 from takeover.study.config import StudyConfig, config_hash
 from takeover.study.trials import TrialSpec
 
@@ -64,13 +64,7 @@ class StudyDir:
 
     def save(self, spec: TrialSpec, row: dict, parquet: bytes) -> None:
         """Write the trace, then the row (each via a temporary file and a rename)."""
-        target = self.trials / f"{spec.key}.parquet"
-        tmp = target.with_name(f".{target.name}.tmp")
-        with open(tmp, "wb") as f:
-            f.write(parquet)
-            f.flush()
-            os.fsync(f.fileno())
-        os.replace(tmp, target)
+        atomic_write_bytes(self.trials / f"{spec.key}.parquet", parquet, fsync=True)
         atomic_write_json(self.trials / f"{spec.key}.json", row)
 
     def trace_path(self, spec: TrialSpec) -> Path:
