@@ -27,7 +27,6 @@ import math
 from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass, field
 from functools import lru_cache
-from importlib import resources
 from pathlib import Path
 
 import numpy as np
@@ -40,6 +39,7 @@ from takeover.driver.population import DEFAULT_SEED, Population
 from takeover.driver.spec import PopulationSpec
 from takeover.errors import ConfigError, InputFileError
 from takeover.study.config import StudyConfig
+from takeover.study.paper import TABLE_METRICS, baseline_participants
 from takeover.study.trials import TrialSpec, run_trial, trial_seed
 
 __all__ = [
@@ -62,8 +62,7 @@ HANDS_ON_MEAN_BOUNDS_S = (2.0, 4.0)
 HANDS_ON_SD_BOUNDS_S = (0.2, 1.2)
 
 #: Baseline metrics compared with the paper (CSV column names = trial metric names).
-METRICS = ("takeover_time_s", "torque_mean_Nm", "torque_sd_Nm", "sw_angle_mean_deg", "sw_angle_sd_deg",
-           "yaw_rate_mean_deg_s", "yaw_rate_sd_deg_s")
+METRICS = TABLE_METRICS
 
 #: Metrics whose across-participant means enter the objective besides the takeover time.
 SHAPE_METRICS = ("sw_angle_sd_deg", "yaw_rate_sd_deg_s")
@@ -136,17 +135,7 @@ def apply_hyper(spec: PopulationSpec, x) -> PopulationSpec:
 
 def read_baseline_csv(path: str | Path | None = None) -> pd.DataFrame:
     """The paper's per-participant baseline data (default: the shipped copy)."""
-    src = path if path is not None else resources.files("takeover.data").joinpath("baseline_participants.csv")
-    try:
-        df = pd.read_csv(src)
-    except FileNotFoundError:
-        raise InputFileError(f"baseline data: file not found: {path}") from None
-    except (OSError, ValueError) as e:
-        raise InputFileError(f"{path}: not a readable CSV ({e})") from None
-    need = {"task", "participant", *METRICS}
-    if missing := sorted(need - set(df.columns)):
-        raise InputFileError(f"{path or 'baseline_participants.csv'}: missing columns {', '.join(missing)}")
-    return df
+    return baseline_participants(path)
 
 
 def study_config(cfg: CalibrationConfig) -> StudyConfig:

@@ -3,8 +3,11 @@
 from __future__ import annotations
 
 from importlib import resources
+from pathlib import Path
 
 import pandas as pd
+
+from takeover.errors import InputFileError
 
 __all__ = ["TABLE_METRICS", "TABLE_LABELS", "PAPER_TEXT_BASELINE", "baseline_participants", "paper_aggregate"]
 
@@ -27,10 +30,22 @@ PAPER_TEXT_BASELINE = {
 }
 
 
-def baseline_participants() -> pd.DataFrame:
-    """The 26 participants' baseline values for tasks A and B."""
-    with resources.files("takeover.data").joinpath("baseline_participants.csv").open() as f:
-        return pd.read_csv(f)
+def baseline_participants(path: str | Path | None = None) -> pd.DataFrame:
+    """The paper's per-participant baseline values (default: the shipped copy).
+
+    Raises :class:`InputFileError` (one line) for a missing, unreadable or
+    incomplete file.
+    """
+    src = path if path is not None else resources.files("takeover.data").joinpath("baseline_participants.csv")
+    try:
+        df = pd.read_csv(src)
+    except FileNotFoundError:
+        raise InputFileError(f"baseline data: file not found: {path}") from None
+    except (OSError, ValueError) as e:
+        raise InputFileError(f"{path}: not a readable CSV ({e})") from None
+    if missing := sorted({"task", "participant", *TABLE_METRICS} - set(df.columns)):
+        raise InputFileError(f"{path or 'baseline_participants.csv'}: missing columns {', '.join(missing)}")
+    return df
 
 
 def paper_aggregate() -> pd.DataFrame:
