@@ -23,7 +23,7 @@ from typing import Literal
 
 from pydantic import BaseModel, ConfigDict, Field
 
-from takeover.control.physical_state import PhysicalState, PhysicalStateParams
+from takeover.control.physical_state import PhysicalState, PhysicalStateParams, periods
 from takeover.control.types import Ability
 
 __all__ = ["AssessmentParams", "Debounce", "AssessmentState", "DriverAssessment", "control_ability"]
@@ -93,10 +93,6 @@ class AssessmentState:
     ability: Ability = Ability.LOW
 
 
-def _steps(t_s: float, dt_s: float) -> int:
-    return max(int(round(t_s / dt_s)), 1) if t_s > 0 else 0
-
-
 class DriverAssessment:
     """Debounced cognitive and physical states and the resulting ability."""
 
@@ -104,9 +100,9 @@ class DriverAssessment:
         self.params = params
         self.physical = PhysicalState(params.physical, params.k1_Nm_rad, dt_s)
         self._evidence = params.physical_mode == "evidence"
-        self._att = Debounce(_steps(params.attention_on_s, dt_s), _steps(params.attention_off_s, dt_s))
-        self._hands = Debounce(_steps(params.hands_on_s, dt_s), _steps(params.hands_off_s, dt_s))
-        self._phys = Debounce(_steps(params.physical_on_s, dt_s), _steps(params.physical_off_s, dt_s))
+        self._att = Debounce(periods(params.attention_on_s, dt_s), periods(params.attention_off_s, dt_s))
+        self._hands = Debounce(periods(params.hands_on_s, dt_s), periods(params.hands_off_s, dt_s))
+        self._phys = Debounce(periods(params.physical_on_s, dt_s), periods(params.physical_off_s, dt_s))
         self.state = AssessmentState()
 
     def reset(self) -> None:

@@ -26,7 +26,7 @@ import math
 
 from pydantic import BaseModel, ConfigDict, Field
 
-__all__ = ["PhysicalStateParams", "PhysicalState"]
+__all__ = ["PhysicalStateParams", "PhysicalState", "periods"]
 
 
 class PhysicalStateParams(BaseModel):
@@ -43,7 +43,8 @@ class PhysicalStateParams(BaseModel):
     grip_filter_s: float = Field(0.3, gt=0, le=5, description="time constant of the low-pass on T_H for grip [s]")
 
 
-def _steps(t_s: float, dt_s: float) -> int:
+def periods(t_s: float, dt_s: float) -> int:
+    """Control periods in ``t_s`` (at least one for a positive time, 0 for none)."""
     return max(int(round(t_s / dt_s)), 1) if t_s > 0 else 0
 
 
@@ -62,8 +63,8 @@ class PhysicalState:
 
     def __init__(self, params: PhysicalStateParams, k1_Nm_rad: float, dt_s: float):
         self.params, self.k1 = params, float(k1_Nm_rad)
-        self._on, self._off = _steps(params.stiffness_on_s, dt_s), _steps(params.stiffness_off_s, dt_s)
-        self._grip_steps = _steps(params.grip_time_s, dt_s)
+        self._on, self._off = periods(params.stiffness_on_s, dt_s), periods(params.stiffness_off_s, dt_s)
+        self._grip_steps = periods(params.grip_time_s, dt_s)
         self._a = math.exp(-dt_s / params.grip_filter_s)
         self.reset()
 
