@@ -53,6 +53,10 @@ class MetricSettings(BaseModel):
     reversal: ReversalSettings = Field(default_factory=ReversalSettings)
 
 
+def _mean(x: np.ndarray) -> float:
+    return float(np.mean(x)) if len(x) else math.nan
+
+
 def _sd(x: np.ndarray) -> float:
     return float(np.std(x, ddof=1)) if len(x) > 1 else math.nan
 
@@ -115,11 +119,11 @@ def trial_metrics(trace, scenario, settings: MetricSettings | None = None,
     return {
         "completed": completed,
         "takeover_time_s": tt,
-        "torque_mean_Nm": float(np.mean(torque)) if len(torque) else nan,
+        "torque_mean_Nm": _mean(torque),
         "torque_sd_Nm": _sd(torque),
-        "sw_angle_mean_deg": float(np.mean(np.abs(sw))) if len(sw) else nan,
+        "sw_angle_mean_deg": _mean(np.abs(sw)),
         "sw_angle_sd_deg": _sd(sw),
-        "yaw_rate_mean_deg_s": float(np.mean(yaw)) if len(yaw) else nan,
+        "yaw_rate_mean_deg_s": _mean(yaw),
         "yaw_rate_sd_deg_s": _sd(yaw),
         "max_abs_lateral_error_m": float(np.max(np.abs(lat_err))) if any_post else nan,
         "lane_departure": dep,
@@ -127,8 +131,8 @@ def trial_metrics(trace, scenario, settings: MetricSettings | None = None,
         "reversal_rate_per_min": reversal_rate_per_min(t[post], np.asarray(cols["sw_angle_rad"])[post], s.reversal),
         "max_abs_lateral_accel_m_s2": float(np.max(np.abs(np.asarray(cols["lateral_accel_m_s2"])[post]))) if any_post else nan,
         "takeover_time_start_s": tt_start,
-        "torque_abs_mean_Nm": float(np.mean(np.abs(torque))) if len(torque) else nan,
-        "sw_angle_signed_mean_deg": float(np.mean(sw)) if len(sw) else nan,
-        "yaw_rate_abs_mean_deg_s": float(np.mean(np.abs(yaw))) if len(yaw) else nan,
+        "torque_abs_mean_Nm": _mean(np.abs(torque)),
+        "sw_angle_signed_mean_deg": _mean(sw),
+        "yaw_rate_abs_mean_deg_s": _mean(np.abs(yaw)),
         "max_lane_exceedance_m": exceed,
     }
