@@ -73,7 +73,7 @@ class HumanDriver:
         if self._steer is None:
             self._steer = TwoPointSteering(p.gain_far, p.gain_near, p.gain_int, p.delay_s, obs.dt_s,
                                            max_delay_s=p.delay_s + p.delay_unaware_s)
-        near, far = self._preview.angles(obs.x_m, obs.y_m, obs.psi_rad, 0.0)
+        near, far = self._preview.angles(obs.x_m, obs.y_m, obs.psi_rad, 0.0, obs.path_station_m)
         self._steer.perceive(near, far)
         if t < t_hands:
             return DriverAction(hands_on=False, attention_high=True)

@@ -34,10 +34,16 @@ class PreviewPoints:
         self.road.reset()
         self.near_m, self.far_m = near_m, far_m
 
-    def angles(self, x: float, y: float, psi: float, lane_offset_m: float) -> tuple[float, float]:
-        """``(theta_near, theta_far)`` [rad], left positive."""
-        pr = self.road.project(x, y, psi)
-        s = np.array([pr.station_m + self.near_m, pr.station_m + self.far_m])
+    def angles(self, x: float, y: float, psi: float, lane_offset_m: float,
+               station_m: float = math.nan) -> tuple[float, float]:
+        """``(theta_near, theta_far)`` [rad], left positive.
+
+        ``station_m`` is the vehicle's station on the road when already known
+        (the simulator projects it anyway); otherwise the pose is projected here.
+        """
+        if not math.isfinite(station_m):
+            station_m = self.road.project(x, y, psi).station_m
+        s = np.array([station_m + self.near_m, station_m + self.far_m])
         px, py = self.road.point_at(s)
         hd = self.road.heading_at(s)
         px = px - lane_offset_m * np.sin(hd)

@@ -7,6 +7,7 @@ arms' effect on the wheel and what the driver monitoring system observes.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from typing import Protocol
 
@@ -39,6 +40,7 @@ class DriverObservation:
     lane_offset_m: float           # offset from the start lane centre (left +)
     target_lane_offset_m: float    # where the driver should be (lane change)
     automation_engaged: bool       # False once the takeover completed
+    path_station_m: float = math.nan  # vehicle's station on scenario.path (NaN: project it yourself)
 
 
 @dataclass(slots=True)

@@ -105,7 +105,7 @@ def simulate(scenario: Scenario, strategy: str = "automation", driver: Driver | 
             yaw_rate_rad_s=s_state.yaw_rate_rad_s, lateral_accel_m_s2=plant.lateral_accel_m_s2,
             sw_angle_rad=s_state.sw_angle_rad, sw_rate_rad_s=s_state.sw_rate_rad_s,
             torque_haptic_Nm=t_hpt, torque_driver_Nm=torque_h, lane_offset_m=rd.lateral_error_m,
-            target_lane_offset_m=target, automation_engaged=engaged,
+            target_lane_offset_m=target, automation_engaged=engaged, path_station_m=pr.station_m,
         ))
         hands_on, attention = act.hands_on, act.attention_high
         torque_h = plant.step(cmd.torque_automation_Nm + t_hpt, act.hands)
