@@ -53,15 +53,28 @@ class Trace:
 
         return pd.DataFrame(self.columns)
 
-    def to_parquet(self, path: str | os.PathLike) -> None:
-        """Write atomically (temporary file, then rename), metadata in the schema."""
+    def _table(self):
         import pyarrow as pa
-        import pyarrow.parquet as pq
 
         table = pa.table(self.columns)
-        table = table.replace_schema_metadata({b"takeover": json.dumps(self.meta, default=str).encode()})
+        return table.replace_schema_metadata({b"takeover": json.dumps(self.meta, default=str).encode()})
+
+    def to_parquet(self, path: str | os.PathLike) -> None:
+        """Write atomically (temporary file, then rename), metadata in the schema."""
+        import pyarrow.parquet as pq
+
         with atomic_path(path) as tmp:
-            pq.write_table(table, tmp)
+            pq.write_table(self._table(), tmp)
+
+    def to_parquet_bytes(self) -> bytes:
+        """The Parquet file of :meth:`to_parquet` as bytes (to ship from a worker)."""
+        import io
+
+        import pyarrow.parquet as pq
+
+        buf = io.BytesIO()
+        pq.write_table(self._table(), buf)
+        return buf.getvalue()
 
     @classmethod
     def from_parquet(cls, path: str | os.PathLike) -> "Trace":

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import io
 import zlib
 from dataclasses import asdict, dataclass
 from functools import lru_cache
@@ -91,9 +90,6 @@ def run_trial(spec: TrialSpec, cfg_json: str, population=None) -> tuple[dict, by
     """
     import json
 
-    import pyarrow as pa
-    import pyarrow.parquet as pq
-
     from takeover.metrics.trial import trial_metrics
     from takeover.sim.simulator import simulate
 
@@ -107,8 +103,5 @@ def run_trial(spec: TrialSpec, cfg_json: str, population=None) -> tuple[dict, by
            "seed": spec.seed, **trial_metrics(trace, scenario, cfg.metrics)}
     row = {k: (bool(v) if isinstance(v, (bool, np.bool_)) else float(v) if isinstance(v, np.floating) else v)
            for k, v in row.items()}
-    buf = io.BytesIO()
-    table = pa.table(trace.columns).replace_schema_metadata(
-        {b"takeover": json.dumps({**trace.meta, "participant": spec.participant}, default=str).encode()})
-    pq.write_table(table, buf)
-    return row, buf.getvalue()
+    trace.meta["participant"] = spec.participant
+    return row, trace.to_parquet_bytes()
