@@ -25,7 +25,7 @@ from pathlib import Path
 from takeover.control.controller import TakeoverController
 from takeover.control.types import COMMAND_FIELDS, MEASUREMENT_FIELDS, Command, Measurement
 from takeover.errors import ConfigError, InputFileError
-from takeover.io.files import atomic_write_text
+from takeover.io.files import atomic_path
 
 __all__ = ["read_measurements", "replay", "run_replay", "format_command", "OUTPUT_COLUMNS"]
 
@@ -131,21 +131,22 @@ def format_command(cmd: Command) -> list[str]:
 
 
 def replay(measurements: str | Path, out: str | Path, controller: TakeoverController) -> int:
-    """Run ``controller`` over the file; write the commands atomically. Returns the row count."""
-    import io
+    """Run ``controller`` over the file; write the commands atomically. Returns the row count.
 
+    Rows stream into a temporary file that replaces ``out`` only when the whole
+    input was read, so memory does not grow with the drive's length.
+    """
     out = Path(out)
     if not out.parent.is_dir():
         raise ConfigError(f"out: directory does not exist: {str(out.parent)!r}")
-    buf = io.StringIO()
-    w = csv.writer(buf, lineterminator="\n")
-    w.writerow(OUTPUT_COLUMNS)
     controller.reset()
     n = 0
-    for m in read_measurements(measurements):
-        w.writerow(format_command(controller.step(m)))
-        n += 1
-    atomic_write_text(out, buf.getvalue())
+    with atomic_path(out) as tmp, open(tmp, "w", newline="") as f:
+        w = csv.writer(f, lineterminator="\n")
+        w.writerow(OUTPUT_COLUMNS)
+        for m in read_measurements(measurements):
+            w.writerow(format_command(controller.step(m)))
+            n += 1
     return n
 
 
