@@ -10,6 +10,7 @@ are timed in the states a real takeover visits.
 from __future__ import annotations
 
 import copy
+import time
 
 import numpy as np
 
@@ -64,8 +65,6 @@ def bench_controller_step(strategy: str, n_per_bucket: int = 100_000, max_replay
     stream = record_measurements(strategy, until_s=None)
     ctrl = TakeoverController(strategy=strategy)
     watches: dict[str, Stopwatch] = {}
-    import time
-
     for _ in range(max_replays):
         ctrl.reset()
         for m in stream:
@@ -76,9 +75,7 @@ def bench_controller_step(strategy: str, n_per_bucket: int = 100_000, max_replay
             w = watches.get(lab)
             if w is None:
                 w = watches[lab] = Stopwatch(n_per_bucket)
-            if not w.full:
-                w.samples[w.i] = dt
-                w.i += 1
+            w.record(dt)
         if all(w.full for w in watches.values()) and len(watches) >= (3 if strategy == "proposed" else 1):
             break
     return {lab: w.summary() for lab, w in sorted(watches.items())}

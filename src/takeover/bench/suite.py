@@ -17,7 +17,6 @@ STRATEGY_NAMES = ("automation", "immediate", "baseline", "ramp", "proposed")
 
 def machine_info() -> dict:
     """CPU model, cores and library versions."""
-    import daqp  # noqa: F401
     import numpy
     import scipy
 
@@ -29,10 +28,8 @@ def machine_info() -> dict:
                 break
     except OSError:
         pass
-    from importlib.metadata import version
-
     return {"cpu": cpu, "cores": os.cpu_count(), "python": platform.python_version(),
-            "numpy": numpy.__version__, "scipy": scipy.__version__, "daqp": version("daqp"),
+            "numpy": numpy.__version__, "scipy": scipy.__version__, "daqp": _version("daqp"),
             "osqp": _version("osqp")}
 
 

@@ -28,8 +28,13 @@ class Stopwatch:
         self._t0 = time.perf_counter_ns()
 
     def stop(self) -> None:
-        self.samples[self.i] = time.perf_counter_ns() - self._t0
-        self.i += 1
+        self.record(time.perf_counter_ns() - self._t0)
+
+    def record(self, ns: int) -> None:
+        """Add a duration measured elsewhere (ignored once full)."""
+        if self.i < len(self.samples):
+            self.samples[self.i] = ns
+            self.i += 1
 
     @property
     def full(self) -> bool:
