@@ -171,6 +171,62 @@ def test_step_down_tracked_within_10_percent_in_1p5_s():
     assert max(_step_errors(6.0, 1.5, 1.5)) < 0.10
 
 
+# -- information bound --------------------------------------------------------------
+
+
+def record(k: float, b: float, j: float, seed: int, duration_s: float = T_ON + 1.1, noise: float = 0.03):
+    """The records ``simulate`` feeds the estimator (same draws): angle, measured and true torque."""
+    rng = np.random.default_rng(seed)
+    torque = driver_torque(rng)
+    a_h, b_h = _transition(k, b, j, DT / SUB)
+    x = np.zeros(2)
+    th, meas, true = [], [], []
+    for n in range(int(round(duration_s / DT)) + 1):
+        t = n * DT
+        tq = torque(t)
+        meas.append(tq + rng.normal() * (0.03 * abs(tq) + 0.01) * (noise / 0.03))
+        th.append(float(x[0]))
+        true.append(tq)
+        for i in range(SUB):
+            x = a_h @ x + b_h * torque(t + (i + 0.5) * DT / SUB)
+    return np.array(th), np.array(meas), np.array(true)
+
+
+def oracle_error(k: float, seed: int, after_s: float = 1.0, noise: float = 0.03) -> float:
+    """Relative error of K from the best-informed estimator on the first ``after_s`` of data.
+
+    Batch weighted least squares on the same discretised eq. 1 as the estimator, with the
+    arms' J and B *known* (only K is fitted) and the weights from the *true* noise SD:
+    information no online estimator has, so its error bounds what any can reach.
+    """
+    b, j = arms(seed)
+    th, meas, true = record(k, b, j, seed, T_ON + after_s + 0.1, noise)
+    n0, n1 = int(round(T_ON / DT)), int(round((T_ON + after_s) / DT))
+    c = np.arange(n0 + 2, n1 - 1)
+    d2 = (th[c + 1] - 2 * th[c] + th[c - 1]) / DT**2
+    d1 = (-th[c + 2] + 14 * th[c + 1] - 14 * th[c - 1] + th[c - 2]) / (24 * DT)
+    d0 = (th[c - 1] + 10 * th[c] + th[c + 1]) / 12
+    y = (meas[c - 1] + 10 * meas[c] + meas[c + 1]) / 12
+    sd = 0.03 * np.abs((true[c - 1] + 10 * true[c] + true[c + 1]) / 12) + 0.01
+    y = y - (VP.isw_kgm2 + j) * d2 - (VP.bsw_Nms_rad + b) * d1 - VP.ksw_Nm_rad * d0
+    w = 1.0 / sd**2
+    k_hat = float(np.sum(w * d0 * y) / np.sum(w * d0 * d0))
+    return abs(k_hat / k - 1.0)
+
+
+def test_oracle_is_exact_without_noise_and_bounds_the_1_s_target():
+    """Why the 1 s target cannot hold for every driver at low K (E2).
+
+    Even knowing J, B and the noise SD, the first second of these records leaves the
+    worst of 30 drivers above 10 % at K = 1 and 2.5: the information is not in the data.
+    At K = 10 the same oracle meets it, so the bound is not an artefact of the oracle.
+    """
+    assert max(oracle_error(k, s, noise=0.0) for k in (1.0, 10.0) for s in range(5)) < 0.005
+    worst = {k: max(oracle_error(k, s) for s in range(30)) for k in (1.0, 2.5, 10.0)}
+    assert worst[1.0] > 0.10 and worst[2.5] > 0.10
+    assert worst[10.0] < 0.10
+
+
 # -- excitation, holding, flags ---------------------------------------------------------
 
 

@@ -1,5 +1,7 @@
 """Scenarios: the Task B lane change and validation of scenario TOML files."""
 
+from importlib import resources
+
 import numpy as np
 import pytest
 
@@ -38,6 +40,26 @@ def test_lane_change_peak_lateral_acceleration(task_b):
     assert hand == pytest.approx(0.316, abs=1e-3)  # 8 s lane change (H5)
     peak = np.max(np.abs(task_b.path.kappa)) * v**2
     assert peak == pytest.approx(hand, rel=1e-2)
+
+
+def test_lane_change_start_delay_shifts_the_lateral_motion(tmp_path):
+    """``start_delay_s`` moves the manoeuvre, not the signal or the TOR."""
+    shipped = resources.files("takeover.scenarios_data").joinpath("B.toml").read_text()
+    assert "start_delay_s" not in shipped  # the shipped Task B starts at the signal
+    f = tmp_path / "B_late.toml"
+    f.write_text(shipped.replace("[lane_change]", "[lane_change]\nstart_delay_s = 2.0"))
+    late, now = load_scenario(str(f)), load_scenario("B")
+    for ev in ("signal_time_s", "tor_time_s"):
+        assert late.events[ev] == now.events[ev]
+    assert now.events["lane_change_start_s"] == now.events["signal_time_s"]
+    for ev in ("lane_change_start_s", "lane_change_end_s"):
+        assert late.events[ev] == pytest.approx(now.events[ev] + 2.0)
+    s = np.linspace(40.0, 140.0, 201)
+    shift = 2.0 * now.speed_m_s
+    off = lambda sc, x: np.interp(x, sc.path.center_s, sc.path.offset)  # noqa: E731
+    np.testing.assert_allclose(off(late, s + shift), off(now, s), atol=1e-3)
+    assert np.all(off(late, np.array([50.0, 69.0])) == 0.0)
+    assert off(now, np.array([69.0]))[0] > 0.0
 
 
 def test_min_jerk_profile_endpoints_and_symmetry():

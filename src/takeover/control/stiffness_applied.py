@@ -43,8 +43,9 @@ estimator waits for five clean samples (the regression window).
 
 Accuracy limit: with the noise only in the torque, the standard error of the total
 stiffness is about ``rel / sqrt(N)`` relative, so that of ``K_dr`` is
-``rel (K_dr + K_sw) / (K_dr sqrt(N))``: 5.5 % at K = 1 N m/rad after N = 50 samples
-(1 s), even with ``J_dr`` and ``B_dr`` known (deviation E2).
+``rel (K_dr + K_sw) / (K_dr sqrt(N))``: 5.5 % at K = 1 N m/rad after N = 50 well-excited
+samples (1 s), even with ``J_dr`` and ``B_dr`` known; the first second after hands-on is
+worse excited than that (deviation E2).
 """
 
 from __future__ import annotations

@@ -43,6 +43,7 @@ class LaneChangeConfig(BaseModel):
     signal_position_m: float = Field(ge=0, description="station of the turn signal [m]")
     target_lane: int = Field(ge=0, description="lane index to change to (0 = rightmost)")
     duration_s: float = Field(5.0, gt=0.5, le=20, description="planned lane-change duration [s]")
+    start_delay_s: float = Field(0.0, ge=0, le=10, description="signal to the start of lateral motion [s]")
     tor_delay_s: float = Field(0.5, ge=0, le=10, description="TOR time after the signal [s]")
 
 
@@ -177,13 +178,15 @@ class LaneChangeScenario(Scenario):
 
     def _offset(self, s: np.ndarray) -> np.ndarray:
         lc = self._lc
-        return min_jerk_offset(s, lc.signal_position_m, lc.duration_s * self.config.speed_m_s,
+        v = self.config.speed_m_s
+        return min_jerk_offset(s, lc.signal_position_m + lc.start_delay_s * v, lc.duration_s * v,
                                self.lane_change_amplitude_m)
 
     def _events(self) -> dict[str, float]:
         t_sig = self._lc.signal_position_m / self.config.speed_m_s
+        t_start = t_sig + self._lc.start_delay_s
         return {"signal_time_s": t_sig, "tor_time_s": t_sig + self._lc.tor_delay_s,
-                "lane_change_end_s": t_sig + self._lc.duration_s}
+                "lane_change_start_s": t_start, "lane_change_end_s": t_start + self._lc.duration_s}
 
     def target_lane_offset(self, t: float) -> float:
         return self.lane_change_amplitude_m if t >= self.events["signal_time_s"] else 0.0
