@@ -18,7 +18,7 @@ from takeover.study.config import StudyConfig
 from takeover.study.trials import make_specs, run_trial
 
 TINY = cal.CalibrationConfig(n=2, tasks=("A",), awareness_grid_s=(1.5,), overcorrection_grid=(4.0,),
-                             feel_error_grid=(0.3,), max_evals=2, workers=1)
+                             feel_error_grid=(0.3,), delay_unaware_grid_s=(0.3,), max_evals=2, workers=1)
 
 
 @pytest.fixture
@@ -112,6 +112,17 @@ def test_hands_on_mean_cannot_leave_the_literature_range(h, sd):
     lo, hi = cal.HANDS_ON_MEAN_BOUNDS_S
     assert lo <= spec.hands_on_s.mean <= hi
     assert cal.HANDS_ON_SD_BOUNDS_S[0] <= spec.hands_on_s.sd <= cal.HANDS_ON_SD_BOUNDS_S[1]
+
+
+def test_apply_hyper_sets_the_extra_delay_and_keeps_its_spread():
+    base = PopulationSpec()
+    spec = cal.apply_hyper(base, [3.0, 0.5, 2.0, 4.0, 0.3, 0.45])
+    cv = base.delay_unaware_s.sd / base.delay_unaware_s.mean
+    assert spec.delay_unaware_s.mean == 0.45
+    assert spec.delay_unaware_s.sd == pytest.approx(0.45 * cv, rel=1e-12)
+    assert (spec.delay_unaware_s.low, spec.delay_unaware_s.high) == (base.delay_unaware_s.low, base.delay_unaware_s.high)
+    assert cal.apply_hyper(base, [3.0, 0.5, 2.0, 4.0, 0.3]).delay_unaware_s == base.delay_unaware_s
+    assert len(cal.HYPER_PARAMETERS) == 6
 
 
 @pytest.mark.slow

@@ -4,9 +4,9 @@ A few population-level hyper-parameters are fitted so that simulated
 ``baseline`` takeovers of the participants match the paper's per-participant
 baseline data (``takeover/data/baseline_participants.csv``):
 
-1. a small grid over the awareness recovery time, the over-correction gain and
-   the wheel-feel error at hands-on (they shape the oscillating stabilisation after
-   hands-on), then
+1. a small grid over the awareness recovery time, the over-correction gain, the
+   wheel-feel error at hands-on and the extra perception-action delay at hands-on
+   (they shape the oscillating stabilisation after hands-on), then
 2. bounded Nelder-Mead from a fixed start over the mean and SD of the hands-on
    time. The mean may only move inside :data:`HANDS_ON_MEAN_BOUNDS_S`, the
    range the takeover literature reports, so it cannot run off to hide a
@@ -53,7 +53,7 @@ FORBIDDEN_STRATEGIES = frozenset({"proposed"})
 
 #: Fitted hyper-parameters, in the order of the search vector.
 HYPER_PARAMETERS = ("hands_on_mean_s", "hands_on_sd_s", "awareness_tau_mean_s", "overcorrection_mean",
-                    "feel_error_mean")
+                    "feel_error_mean", "delay_unaware_mean_s")
 
 #: Allowed range of the population's mean hands-on time [s]: the few seconds the
 #: takeover literature reports (docs/driver-model.md, section 1).
@@ -85,6 +85,8 @@ class CalibrationConfig(BaseModel):
     awareness_grid_s: tuple[float, ...] = Field((1.6,), min_length=1, description="grid of awareness_tau means [s]")
     overcorrection_grid: tuple[float, ...] = Field((5.0, 5.5), min_length=1, description="grid of over-correction means [-]")
     feel_error_grid: tuple[float, ...] = Field((0.35, 0.45), min_length=1, description="grid of wheel-feel error means at hands-on [-]")
+    delay_unaware_grid_s: tuple[float, ...] = Field(
+        (0.3, 0.4, 0.45), min_length=1, description="grid of extra perception-action delay means at hands-on [s]")
     start_hands_on_s: tuple[float, float] = Field((3.3, 0.45), description="Nelder-Mead start: hands-on mean, SD [s]")
     max_evals: int = Field(10, ge=1, le=400, description="Nelder-Mead objective evaluations at most")
     workers: int = Field(2, ge=1, le=8, description="worker processes (1 = in-process)")
@@ -119,18 +121,24 @@ def apply_hyper(spec: PopulationSpec, x) -> PopulationSpec:
 
     The hands-on mean and SD are clipped into their bounds; the other
     distributions keep their coefficient of variation (over-correction: of
-    ``g0 - 1``; the feel error keeps its SD).
+    ``g0 - 1``; the feel error keeps its SD). ``x`` may omit the last entry, the
+    extra delay at hands-on, which then keeps ``spec``'s.
     """
-    h_mean, h_sd, aw, oc, fe = (float(v) for v in x)
+    x = [float(v) for v in x]
+    h_mean, h_sd, aw, oc, fe = x[:5]
     oc_sd = (oc - 1.0) * spec.overcorrection.sd / max(spec.overcorrection.mean - 1.0, 1e-9)
-    return spec.model_copy(update={
+    update = {
         "hands_on_s": spec.hands_on_s.model_copy(
             update={"mean": _clip(h_mean, HANDS_ON_MEAN_BOUNDS_S), "sd": _clip(h_sd, HANDS_ON_SD_BOUNDS_S)}),
         "awareness_tau_s": spec.awareness_tau_s.model_copy(
             update={"mean": aw, "sd": aw * spec.awareness_tau_s.sd / spec.awareness_tau_s.mean}),
         "overcorrection": spec.overcorrection.model_copy(update={"mean": oc, "sd": oc_sd}),
         "feel_error": spec.feel_error.model_copy(update={"mean": fe}),
-    })
+    }
+    if len(x) > 5:
+        du, d = x[5], spec.delay_unaware_s
+        update["delay_unaware_s"] = d.model_copy(update={"mean": du, "sd": du * d.sd / d.mean})
+    return spec.model_copy(update=update)
 
 
 def read_baseline_csv(path: str | Path | None = None) -> pd.DataFrame:
@@ -244,8 +252,8 @@ def calibrate(cfg: CalibrationConfig | None = None, base: PopulationSpec | None 
             return f, summ, trials
 
         h0 = [_clip(cfg.start_hands_on_s[0], HANDS_ON_MEAN_BOUNDS_S), _clip(cfg.start_hands_on_s[1], HANDS_ON_SD_BOUNDS_S)]
-        grid = [(aw, oc, fe) for aw in cfg.awareness_grid_s for oc in cfg.overcorrection_grid
-                for fe in cfg.feel_error_grid]
+        grid = [(aw, oc, fe, du) for aw in cfg.awareness_grid_s for oc in cfg.overcorrection_grid
+                for fe in cfg.feel_error_grid for du in cfg.delay_unaware_grid_s]
         scores = [evaluate([*h0, *g])[0] for g in grid]
         shape = grid[int(np.argmin(scores))]
 

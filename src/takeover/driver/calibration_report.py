@@ -68,8 +68,9 @@ def calibration_markdown(result: CalibrationResult, cfg: CalibrationConfig) -> s
         f"{', '.join(cfg.tasks)}. The trials are those of a default `takeover reproduce` (study seed "
         f"{cfg.study_seed}, trial seeds `takeover.study.trials.trial_seed`, default `SimConfig`, the "
         "scenario's full duration), run through `takeover.study.trials.run_trial`.",
-        f"Search: grid over awareness recovery x over-correction x wheel-feel error "
-        f"({len(cfg.awareness_grid_s)} x {len(cfg.overcorrection_grid)} x {len(cfg.feel_error_grid)}), "
+        f"Search: grid over awareness recovery x over-correction x wheel-feel error x extra delay at hands-on "
+        f"({len(cfg.awareness_grid_s)} x {len(cfg.overcorrection_grid)} x {len(cfg.feel_error_grid)} x "
+        f"{len(cfg.delay_unaware_grid_s)}), "
         f"then bounded Nelder-Mead on the hands-on time (start {cfg.start_hands_on_s[0]:g} s, SD "
         f"{cfg.start_hands_on_s[1]:g} s; mean bounded to {HANDS_ON_MEAN_BOUNDS_S[0]:g}-{HANDS_ON_MEAN_BOUNDS_S[1]:g} s "
         f"by the literature); {result.evaluations} objective evaluations, final objective {result.objective:.4f}.",

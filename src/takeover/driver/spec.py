@@ -46,7 +46,7 @@ class PopulationSpec(BaseModel):
     damping_ratio: Normal = _n(0.5, 0.1, 0.2, 1.2)
     inertia_kgm2: Normal = _n(0.05, 0.01, 0.02, 0.1)
     delay_s: Normal = _n(0.18, 0.03, 0.1, 0.26)
-    delay_unaware_s: Normal = _n(0.3, 0.05, 0.1, 0.5)
+    delay_unaware_s: Normal = _n(0.3, 0.05, 0.1, 0.8)
     near_time_s: float = Field(0.5, gt=0, le=3, description="near point look-ahead [s]")
     far_time_s: float = Field(2.0, gt=0, le=8, description="far point look-ahead [s]")
     gain_far: float = Field(5.0, ge=0, le=100, description="nominal k_f [-]")
