@@ -121,7 +121,7 @@ _SHORT = "3 % torque noise: 1 s of data is too little for the worst of 30 driver
     [
         pytest.param(1.0, marks=pytest.mark.xfail(strict=True, reason=_SHORT)),
         pytest.param(2.5, marks=pytest.mark.xfail(strict=True, reason=_SHORT)),
-        pytest.param(5.0, marks=pytest.mark.xfail(strict=True, reason=_SHORT)),
+        pytest.param(5.0, marks=pytest.mark.xfail(strict=True, reason=_SHORT + " with J and B unknown")),
         10.0,
     ],
 )
@@ -192,6 +192,27 @@ def record(k: float, b: float, j: float, seed: int, duration_s: float = T_ON + 1
     return np.array(th), np.array(meas), np.array(true)
 
 
+def _batch_rows(k: float, seed: int, after_s: float, noise: float):
+    """The estimator's regression rows over the first ``after_s`` after hands-on, in batch.
+
+    Returns ``(x, y, sd, (b, j))``: columns (second difference, rate, angle average) of
+    eq. 1 averaged with the triangle kernel, the averaged measured torque less the known
+    column, the *true* noise SD of each row's samples, and the record's arms.
+    """
+    b, j = arms(seed)
+    th, meas, true = record(k, b, j, seed, T_ON + after_s + 0.1, noise)
+    n0, n1 = int(round(T_ON / DT)), int(round((T_ON + after_s) / DT))
+    c = np.arange(n0 + 2, n1 - 1)
+    x = np.stack([
+        (th[c + 1] - 2 * th[c] + th[c - 1]) / DT**2,
+        (-th[c + 2] + 14 * th[c + 1] - 14 * th[c - 1] + th[c - 2]) / (24 * DT),
+        (th[c - 1] + 10 * th[c] + th[c + 1]) / 12,
+    ], axis=1)
+    y = (meas[c - 1] + 10 * meas[c] + meas[c + 1]) / 12 - x @ np.array([VP.isw_kgm2, VP.bsw_Nms_rad, VP.ksw_Nm_rad])
+    sd = 0.03 * np.abs((true[c - 1] + 10 * true[c] + true[c + 1]) / 12) + 0.01
+    return x, y, sd, (b, j)
+
+
 def oracle_error(k: float, seed: int, after_s: float = 1.0, noise: float = 0.03) -> float:
     """Relative error of K from the best-informed estimator on the first ``after_s`` of data.
 
@@ -199,18 +220,10 @@ def oracle_error(k: float, seed: int, after_s: float = 1.0, noise: float = 0.03)
     arms' J and B *known* (only K is fitted) and the weights from the *true* noise SD:
     information no online estimator has, so its error bounds what any can reach.
     """
-    b, j = arms(seed)
-    th, meas, true = record(k, b, j, seed, T_ON + after_s + 0.1, noise)
-    n0, n1 = int(round(T_ON / DT)), int(round((T_ON + after_s) / DT))
-    c = np.arange(n0 + 2, n1 - 1)
-    d2 = (th[c + 1] - 2 * th[c] + th[c - 1]) / DT**2
-    d1 = (-th[c + 2] + 14 * th[c + 1] - 14 * th[c - 1] + th[c - 2]) / (24 * DT)
-    d0 = (th[c - 1] + 10 * th[c] + th[c + 1]) / 12
-    y = (meas[c - 1] + 10 * meas[c] + meas[c + 1]) / 12
-    sd = 0.03 * np.abs((true[c - 1] + 10 * true[c] + true[c + 1]) / 12) + 0.01
-    y = y - (VP.isw_kgm2 + j) * d2 - (VP.bsw_Nms_rad + b) * d1 - VP.ksw_Nm_rad * d0
+    x, y, sd, (b, j) = _batch_rows(k, seed, after_s, noise)
+    y = y - j * x[:, 0] - b * x[:, 1]
     w = 1.0 / sd**2
-    k_hat = float(np.sum(w * d0 * y) / np.sum(w * d0 * d0))
+    k_hat = float(np.sum(w * x[:, 2] * y) / np.sum(w * x[:, 2] ** 2))
     return abs(k_hat / k - 1.0)
 
 
@@ -225,6 +238,72 @@ def test_oracle_is_exact_without_noise_and_bounds_the_1_s_target():
     worst = {k: max(oracle_error(k, s) for s in range(30)) for k in (1.0, 2.5, 10.0)}
     assert worst[1.0] > 0.10 and worst[2.5] > 0.10
     assert worst[10.0] < 0.10
+
+
+def oracle_unknown_arms(k: float, seed: int, after_s: float = 1.0, noise: float = 0.03) -> tuple[float, float, float]:
+    """Relative error and standard error of K when J and B must be fitted as well.
+
+    The batch weighted least squares of :func:`oracle_error` with the *true* noise SD,
+    but fitting ``(J_dr, B_dr, K_dr)`` with the estimator's own weak prior (the
+    default ``StiffnessEstimatorParams``), as any estimator that does not know the
+    arms has to. Returns the relative error, the relative standard error from the
+    information matrix, and the one with J and B known (that of :func:`oracle_error`).
+    """
+    x, y, sd, _ = _batch_rows(k, seed, after_s, noise)
+    w = 144.0 / 102.0 / sd**2  # variance of the (1, 10, 1) / 12 average of the samples
+    p = StiffnessEstimatorParams(model="applied")
+    q0 = np.array([p.j_prior_sd_kgm2, p.b_prior_sd_Nms_rad, p.k_prior_sd_Nm_rad]) ** -2.0
+    p0 = np.array([p.j_prior_kgm2, p.b_prior_Nms_rad, p.k_initial_Nm_rad])
+    info = (x * w[:, None]).T @ x + np.diag(q0)
+    est = np.linalg.solve(info, (x * w[:, None]).T @ y + q0 * p0)
+    return abs(est[2] / k - 1.0), math.sqrt(np.linalg.inv(info)[2, 2]) / k, 1.0 / math.sqrt(info[2, 2]) / k
+
+
+def test_oracle_with_unknown_arms_misses_the_1_s_target_at_k_5():
+    """Why K = 5 misses the 1 s target although the oracle meets it (E2).
+
+    The oracle knows J and B. In the first second the rate and the acceleration are
+    strongly collinear with the angle for some records (seed 22: correlation of the
+    estimates of B and K about -0.95), so fitting J and B triples the standard error
+    of K for that driver, to about 9 %: the best-informed estimator that fits the arms
+    misses 10 % for the worst of 30 at K = 5, and a prior tight enough to help would
+    pull a driver at the edge of the physiological range (seed 22: J = 0.093,
+    B = 0.10) off by as much. At K = 10 it meets the target, as the estimator does.
+    """
+    assert max(oracle_unknown_arms(k, s, noise=0.0)[0] for k in (5.0, 10.0) for s in range(30)) < 0.01
+    fits = {k: [oracle_unknown_arms(k, s) for s in range(30)] for k in (5.0, 10.0)}
+    assert max(e for e, _, _ in fits[5.0]) > 0.10
+    assert max(e for e, _, _ in fits[10.0]) < 0.10
+    _, se, se_known = max(fits[5.0], key=lambda f: f[1])
+    assert se > 0.08 and se > 2.5 * se_known
+
+
+def test_start_up_residuals_do_not_trigger_a_change_discount(monkeypatch):
+    """While the least squares is young its prediction errors are large; they are not a change of K.
+
+    The change test normalises the residual by its predicted variance, which includes
+    the parameters' uncertainty; before, about one start-up in 150 discounted the
+    information it had just gathered (K = 5, 30 drivers x 20 noise records).
+    """
+    discounts = []
+    original = AppliedStiffnessEstimator._discount
+
+    def counting(self, d):
+        discounts.append(self._n_upd)
+        original(self, d)
+
+    monkeypatch.setattr(AppliedStiffnessEstimator, "_discount", counting)
+    p = StiffnessEstimatorParams(model="applied")
+    for seed in range(30):
+        b, j = arms(seed)
+        th, _, true = record(5.0, b, j, seed, T_ON + 1.5, noise=0.0)
+        sd = 0.03 * np.abs(true) + 0.01
+        for r in range(20):
+            meas = true + np.random.default_rng(777 + 1000 * seed + r).normal(size=len(true)) * sd
+            est = AppliedStiffnessEstimator(p, VP, DT)
+            for n in range(len(th)):
+                est.update(float(meas[n]), float(th[n]), 0.0, 0.0, n * DT >= T_ON - 1e-9)
+    assert discounts == []
 
 
 # -- excitation, holding, flags ---------------------------------------------------------

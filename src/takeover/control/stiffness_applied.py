@@ -38,14 +38,22 @@ recent angle power, so an unexcited stretch cannot wind the estimate up, and upd
 freeze (estimate held, ``poor_excitation``) while the angle RMS is below
 ``min_angle_rms_rad``: without wheel motion eq. 1 says nothing about K. A burst of
 the normalised residual (``change_ratio``) is read as a change of the arms and
-discounts the past information. At hands-on and after any non-finite sample the
-estimator waits for five clean samples (the regression window).
+discounts the past information; the residual is normalised by its predicted variance,
+``1 + w phi^T R^-1 phi`` times the noise variance, so the large prediction errors of a
+young least squares (just after hands-on) are not taken for a change. At hands-on and
+after any non-finite sample the estimator waits for five clean samples (the regression
+window).
 
 Accuracy limit: with the noise only in the torque, the standard error of the total
 stiffness is about ``rel / sqrt(N)`` relative, so that of ``K_dr`` is
 ``rel (K_dr + K_sw) / (K_dr sqrt(N))``: 5.5 % at K = 1 N m/rad after N = 50 well-excited
 samples (1 s), even with ``J_dr`` and ``B_dr`` known; the first second after hands-on is
-worse excited than that (deviation E2).
+worse excited than that (deviation E2). Fitting ``J_dr`` and ``B_dr`` costs more: in the
+first second the rate and acceleration can be nearly collinear with the angle (a
+takeover ramp plus slow sines), and for the worst of 30 test records the standard
+error of K at 1 s triples (3 % -> 9 % at K = 5). A tighter prior on ``J_dr``, ``B_dr``
+does not help: it pulls a driver at the edge of their range off by as much (noise-free,
+J = 0.093, B = 0.10 with SDs 0.025, 0.3 puts K = 5 12 % low at 1 s).
 """
 
 from __future__ import annotations
@@ -75,6 +83,7 @@ class AppliedStiffnessEstimator:
         "_rel", "_floor", "_p0", "_q0", "_s2_nom", "_min_ms", "_full_ms", "_cool_n", "_hold_n",
         "_h0", "_h1", "_h2", "_h3", "_h4", "_u0", "_u1", "_u2", "_u3", "_n_ok",
         "_R00", "_R01", "_R02", "_R11", "_R12", "_R22", "_r0", "_r1", "_r2",
+        "_P00", "_P01", "_P02", "_P11", "_P12", "_P22",
         "_pj", "_pb", "_pk", "_k", "_k_std", "_hands", "_n_upd", "_since_upd", "_since_change",
         "_ex_ms", "_ex_fast", "_res_ms", "_res_fast",
     )
@@ -119,6 +128,8 @@ class AppliedStiffnessEstimator:
         self._R00, self._R11, self._R22 = q0
         self._R01 = self._R02 = self._R12 = 0.0
         self._r0, self._r1, self._r2 = q0[0] * p0[0], q0[1] * p0[1], q0[2] * p0[2]
+        self._P00, self._P11, self._P22 = 1.0 / q0[0], 1.0 / q0[1], 1.0 / q0[2]
+        self._P01 = self._P02 = self._P12 = 0.0
         self._pj, self._pb, self._pk = p0
         self._res_ms = self._s2_nom
         self._res_fast = self._s2_nom
@@ -185,8 +196,16 @@ class AppliedStiffnessEstimator:
         w = 1.0 / (sig * sig)
         res = y - pred
         nres = w * res * res
+        # the residual before the update also carries the parameters' uncertainty, the
+        # share w phi^T R^-1 phi of the noise variance: large while the least squares is
+        # young, so start-up residuals are not mistaken for a change of the arms
+        h = w * (
+            fj * (self._P00 * fj + 2.0 * (self._P01 * fb + self._P02 * fk))
+            + fb * (self._P11 * fb + 2.0 * self._P12 * fk)
+            + self._P22 * fk * fk
+        )
         self._since_change += 1
-        self._res_fast = rf = 0.7 * self._res_fast + 0.3 * nres
+        self._res_fast = rf = 0.7 * self._res_fast + 0.3 * (nres / (1.0 + h) if 0.0 < h < 1e300 else nres)
         if (
             self._n_upd >= p.min_samples
             and self._since_change >= self._cool_n
@@ -233,6 +252,8 @@ class AppliedStiffnessEstimator:
         self._R00, self._R01, self._R02, self._R11, self._R12, self._R22 = R00, R01, R02, R11, R12, R22
         self._r0, self._r1, self._r2 = r0, r1, r2
         self._pj, self._pb, self._pk = pj, pb, pk
+        self._P00, self._P01, self._P02 = c00 * inv, c01 * inv, c02 * inv
+        self._P11, self._P12, self._P22 = c11 * inv, c12 * inv, c22 * inv
         self._res_ms = lam * self._res_ms + lam1 * nres
         kmax = p.k_max_Nm_rad
         self._k = kmax if pk > kmax else (pk if pk > 0.0 else 0.0)
