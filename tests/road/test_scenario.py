@@ -54,9 +54,11 @@ def test_lane_change_start_delay_shifts_the_lateral_motion(tmp_path):
     assert now.events["lane_change_start_s"] == now.events["signal_time_s"]
     for ev in ("lane_change_start_s", "lane_change_end_s"):
         assert late.events[ev] == pytest.approx(now.events[ev] + 2.0)
+    def off(sc, x):
+        return np.interp(x, sc.path.center_s, sc.path.offset)
+
     s = np.linspace(40.0, 140.0, 201)
     shift = 2.0 * now.speed_m_s
-    off = lambda sc, x: np.interp(x, sc.path.center_s, sc.path.offset)  # noqa: E731
     np.testing.assert_allclose(off(late, s + shift), off(now, s), atol=1e-3)
     assert np.all(off(late, np.array([50.0, 69.0])) == 0.0)
     assert off(now, np.array([69.0]))[0] > 0.0
