@@ -53,25 +53,23 @@ def _transition(k: float, b: float, j: float, h: float) -> tuple[np.ndarray, np.
     return e[:2, :2], e[:2, 2]
 
 
-def simulate(
-    k_of_t, b, j, seed, duration_s=3.0, hold=False, noise=0.03, floor_Nm=0.01, params=None, torque=None, hands=None
-):
-    """Eq. 1 and the estimator; returns ``(t, estimates)``, one per period from t = 0."""
+def record(k_of_t, b, j, seed, duration_s=3.0, hold=False, noise=0.03, floor_Nm=0.01, torque=None):
+    """Eq. 1 driven by a driver torque record, with the torque sensor's noise.
+
+    Returns ``(t, theta, theta_dot, measured torque, true torque)``, one sample per period
+    from t = 0; the random draws are the driver torque's (unless ``torque`` is given),
+    then one sensor-noise draw per period.
+    """
     rng = np.random.default_rng(seed)
     torque = torque or driver_torque(rng)
-    p = params or StiffnessEstimatorParams(model="applied", torque_sampling="hold" if hold else "instant")
-    est = StiffnessEstimator(p, VP, DT)
     x = np.zeros(2)
     cache = {}
-    ts, out = [], []
+    rows = []
     for n in range(int(round(duration_s / DT)) + 1):
         t = n * DT
         k = k_of_t(t)
         tq = torque(t)
-        meas = tq + rng.normal() * (noise * abs(tq) + floor_Nm)
-        on = hands(t) if hands else t >= T_ON - 1e-9
-        out.append(est.update(meas, float(x[0]), float(x[1]), 0.0, on))
-        ts.append(t)
+        rows.append((t, float(x[0]), float(x[1]), tq + rng.normal() * (noise * abs(tq) + floor_Nm), tq))
         if k not in cache:
             cache[k] = (_transition(k, b, j, DT), _transition(k, b, j, DT / SUB))
         (a_d, b_d), (a_h, b_h) = cache[k]
@@ -80,7 +78,19 @@ def simulate(
         else:
             for i in range(SUB):
                 x = a_h @ x + b_h * torque(t + (i + 0.5) * DT / SUB)
-    return np.array(ts), out
+    return tuple(np.array(c) for c in zip(*rows))
+
+
+def simulate(
+    k_of_t, b, j, seed, duration_s=3.0, hold=False, noise=0.03, floor_Nm=0.01, params=None, torque=None, hands=None
+):
+    """Eq. 1 and the estimator; returns ``(t, estimates)``, one per period from t = 0."""
+    ts, th, om, meas, _ = record(k_of_t, b, j, seed, duration_s, hold, noise, floor_Nm, torque)
+    p = params or StiffnessEstimatorParams(model="applied", torque_sampling="hold" if hold else "instant")
+    est = StiffnessEstimator(p, VP, DT)
+    out = [est.update(float(m), float(a), float(w), 0.0, hands(t) if hands else t >= T_ON - 1e-9)
+           for t, a, w, m in zip(ts, th, om, meas)]
+    return ts, out
 
 
 def k_at(ts, out, t_s: float) -> float:
@@ -174,25 +184,7 @@ def test_step_down_tracked_within_10_percent_in_1p5_s():
 # -- information bound --------------------------------------------------------------
 
 
-def record(k: float, b: float, j: float, seed: int, duration_s: float = T_ON + 1.1, noise: float = 0.03):
-    """The records ``simulate`` feeds the estimator (same draws): angle, measured and true torque."""
-    rng = np.random.default_rng(seed)
-    torque = driver_torque(rng)
-    a_h, b_h = _transition(k, b, j, DT / SUB)
-    x = np.zeros(2)
-    th, meas, true = [], [], []
-    for n in range(int(round(duration_s / DT)) + 1):
-        t = n * DT
-        tq = torque(t)
-        meas.append(tq + rng.normal() * (0.03 * abs(tq) + 0.01) * (noise / 0.03))
-        th.append(float(x[0]))
-        true.append(tq)
-        for i in range(SUB):
-            x = a_h @ x + b_h * torque(t + (i + 0.5) * DT / SUB)
-    return np.array(th), np.array(meas), np.array(true)
-
-
-def _batch_rows(k: float, seed: int, after_s: float, noise: float):
+def _batch_rows(k: float, seed: int, after_s: float, noise: float, floor_Nm: float):
     """The estimator's regression rows over the first ``after_s`` after hands-on, in batch.
 
     Returns ``(x, y, sd, (b, j))``: columns (second difference, rate, angle average) of
@@ -200,7 +192,7 @@ def _batch_rows(k: float, seed: int, after_s: float, noise: float):
     column, the *true* noise SD of each row's samples, and the record's arms.
     """
     b, j = arms(seed)
-    th, meas, true = record(k, b, j, seed, T_ON + after_s + 0.1, noise)
+    _, th, _, meas, true = record(lambda t: k, b, j, seed, T_ON + after_s + 0.1, noise=noise, floor_Nm=floor_Nm)
     n0, n1 = int(round(T_ON / DT)), int(round((T_ON + after_s) / DT))
     c = np.arange(n0 + 2, n1 - 1)
     x = np.stack([
@@ -213,14 +205,14 @@ def _batch_rows(k: float, seed: int, after_s: float, noise: float):
     return x, y, sd, (b, j)
 
 
-def oracle_error(k: float, seed: int, after_s: float = 1.0, noise: float = 0.03) -> float:
+def oracle_error(k: float, seed: int, after_s: float = 1.0, noise: float = 0.03, floor_Nm: float = 0.01) -> float:
     """Relative error of K from the best-informed estimator on the first ``after_s`` of data.
 
     Batch weighted least squares on the same discretised eq. 1 as the estimator, with the
     arms' J and B *known* (only K is fitted) and the weights from the *true* noise SD:
     information no online estimator has, so its error bounds what any can reach.
     """
-    x, y, sd, (b, j) = _batch_rows(k, seed, after_s, noise)
+    x, y, sd, (b, j) = _batch_rows(k, seed, after_s, noise, floor_Nm)
     y = y - j * x[:, 0] - b * x[:, 1]
     w = 1.0 / sd**2
     k_hat = float(np.sum(w * x[:, 2] * y) / np.sum(w * x[:, 2] ** 2))
@@ -234,13 +226,14 @@ def test_oracle_is_exact_without_noise_and_bounds_the_1_s_target():
     worst of 30 drivers above 10 % at K = 1 and 2.5: the information is not in the data.
     At K = 10 the same oracle meets it, so the bound is not an artefact of the oracle.
     """
-    assert max(oracle_error(k, s, noise=0.0) for k in (1.0, 10.0) for s in range(5)) < 0.005
+    assert max(oracle_error(k, s, noise=0.0, floor_Nm=0.0) for k in (1.0, 10.0) for s in range(5)) < 0.005
     worst = {k: max(oracle_error(k, s) for s in range(30)) for k in (1.0, 2.5, 10.0)}
     assert worst[1.0] > 0.10 and worst[2.5] > 0.10
     assert worst[10.0] < 0.10
 
 
-def oracle_unknown_arms(k: float, seed: int, after_s: float = 1.0, noise: float = 0.03) -> tuple[float, float, float]:
+def oracle_unknown_arms(k: float, seed: int, after_s: float = 1.0, noise: float = 0.03,
+                        floor_Nm: float = 0.01) -> tuple[float, float, float]:
     """Relative error and standard error of K when J and B must be fitted as well.
 
     The batch weighted least squares of :func:`oracle_error` with the *true* noise SD,
@@ -249,7 +242,7 @@ def oracle_unknown_arms(k: float, seed: int, after_s: float = 1.0, noise: float 
     arms has to. Returns the relative error, the relative standard error from the
     information matrix, and the one with J and B known (that of :func:`oracle_error`).
     """
-    x, y, sd, _ = _batch_rows(k, seed, after_s, noise)
+    x, y, sd, _ = _batch_rows(k, seed, after_s, noise, floor_Nm)
     w = 144.0 / 102.0 / sd**2  # variance of the (1, 10, 1) / 12 average of the samples
     p = StiffnessEstimatorParams(model="applied")
     q0 = np.array([p.j_prior_sd_kgm2, p.b_prior_sd_Nms_rad, p.k_prior_sd_Nm_rad]) ** -2.0
@@ -270,7 +263,7 @@ def test_oracle_with_unknown_arms_misses_the_1_s_target_at_k_5():
     pull a driver at the edge of the physiological range (seed 22: J = 0.093,
     B = 0.10) off by as much. At K = 10 it meets the target, as the estimator does.
     """
-    assert max(oracle_unknown_arms(k, s, noise=0.0)[0] for k in (5.0, 10.0) for s in range(30)) < 0.01
+    assert max(oracle_unknown_arms(k, s, noise=0.0, floor_Nm=0.0)[0] for k in (5.0, 10.0) for s in range(30)) < 0.01
     fits = {k: [oracle_unknown_arms(k, s) for s in range(30)] for k in (5.0, 10.0)}
     assert max(e for e, _, _ in fits[5.0]) > 0.10
     assert max(e for e, _, _ in fits[10.0]) < 0.10
@@ -296,7 +289,7 @@ def test_start_up_residuals_do_not_trigger_a_change_discount(monkeypatch):
     p = StiffnessEstimatorParams(model="applied")
     for seed in range(30):
         b, j = arms(seed)
-        th, _, true = record(5.0, b, j, seed, T_ON + 1.5, noise=0.0)
+        _, th, _, _, true = record(lambda t: 5.0, b, j, seed, T_ON + 1.5, noise=0.0, floor_Nm=0.0)
         sd = 0.03 * np.abs(true) + 0.01
         for r in range(20):
             meas = true + np.random.default_rng(777 + 1000 * seed + r).normal(size=len(true)) * sd
@@ -372,19 +365,11 @@ def test_garbage_between_clean_samples_does_not_spoil_the_estimate():
     torque = driver_torque(rng)
     ts, clean = simulate(lambda t: 5.0, 0.5, 0.05, 9, torque=torque)
     # replay the same noisy stream with a NaN angle every 0.7 s
+    _, th, om, meas, _ = record(lambda t: 5.0, 0.5, 0.05, 9, torque=torque)
     est = StiffnessEstimator(StiffnessEstimatorParams(model="applied"), VP, DT)
-    sim_rng = np.random.default_rng(9)
-    driver_torque(sim_rng)  # same draws as in simulate
-    x = np.zeros(2)
-    (a_h, b_h) = _transition(5.0, 0.5, 0.05, DT / SUB)
-    last = None
     for n, t in enumerate(ts):
-        tq = torque(t)
-        meas = tq + sim_rng.normal() * (0.03 * abs(tq) + 0.01)
-        angle = math.nan if n % 35 == 34 else float(x[0])
-        last = est.update(meas, angle, float(x[1]), 0.0, t >= T_ON - 1e-9)
-        for i in range(SUB):
-            x = a_h @ x + b_h * torque(t + (i + 0.5) * DT / SUB)
+        angle = math.nan if n % 35 == 34 else float(th[n])
+        last = est.update(float(meas[n]), angle, float(om[n]), 0.0, t >= T_ON - 1e-9)
     assert abs(last.k_Nm_rad / 5.0 - 1.0) < 0.05
     assert abs(last.k_Nm_rad / clean[-1].k_Nm_rad - 1.0) < 0.05
 
