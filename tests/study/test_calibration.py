@@ -190,6 +190,17 @@ def test_full_objective_at_shipped_optimum_reproduces_summary():
     assert np.isclose(cal.objective_value(s), cal.objective_value(want), rtol=CROSS_MACHINE_RTOL, atol=0)
 
 
+@pytest.mark.slow
+def test_shipped_trial_to_trial_spread_reproduces():
+    shipped = load_shipped()
+    cfg = cal.CalibrationConfig.model_validate(shipped["calibration"]["config"]).model_copy(update={"workers": 1})
+    got = cal.trial_spread(PopulationSpec.model_validate(shipped["spec"]), cfg)
+    for task, want in shipped["calibration"]["spread"].items():
+        for k in ("within_sd", "means_sd", "paper_sd", "faster_than_paper"):
+            assert np.isclose(got[task][k], want[k], rtol=CROSS_MACHINE_RTOL, atol=0), (task, k)
+        assert got[task]["incomplete"] == want["incomplete"]
+
+
 def test_late_torque_onset_in_task_a_is_penalised_by_its_excess():
     paper = cal.read_baseline_csv()
     trials = paper.to_dict("records")
@@ -209,3 +220,34 @@ def test_population_file_holds_only_what_a_rerun_gives_again_and_keeps_the_shipp
     assert "elapsed_s" not in json.dumps(data)  # a wall time would differ on every re-run
     again, cfg = result_from_file(json.loads(json.dumps(data, sort_keys=True)))
     assert list(again.summaries) == [TINY.seed, 1] and again.summary == res.summary and cfg == TINY
+    assert again.spread == res.spread and set(res.spread) == set(TINY.tasks)
+
+
+def test_trial_spread_splits_the_takeover_time_spread_into_within_and_between_participants():
+    cfg = TINY.model_copy(update={"repeats": 3})
+    spec = PopulationSpec()
+    got = cal.trial_spread(spec, cfg)["A"]
+    runs = [cal.run_trials(spec, cfg.model_copy(update={"study_seed": k})) for k in range(3)]
+    assert runs[0] == cal.run_trials(spec, TINY)  # the first trial seed is the calibration's own
+    tt = np.array([[next(t["takeover_time_s"] for t in run if t["participant"] == i) for run in runs]
+                   for i in range(1, cfg.n + 1)])  # participant x trial seed
+    assert np.isfinite(tt).all()
+    assert got["within_sd"] == pytest.approx(np.sqrt(np.mean(np.var(tt, axis=1, ddof=1))), rel=1e-12)
+    assert got["means_sd"] == pytest.approx(np.std(tt.mean(axis=1), ddof=1), rel=1e-12)
+    paper = cal.read_baseline_csv()
+    p = paper[paper.task == "A"]["takeover_time_s"].to_numpy(float)
+    assert got["paper_sd"] == pytest.approx(np.std(p, ddof=1), rel=1e-12)
+    assert got["faster_than_paper"] == pytest.approx(np.mean(tt < p.min())) and got["incomplete"] == 0
+
+
+def test_a_trial_to_trial_spread_beyond_the_papers_is_reported_as_a_check_not_met():
+    from takeover.study.calibration_report import calibration_markdown
+
+    res = cal.calibrate(TINY)
+    row = {"within_sd": 0.3, "means_sd": 0.5, "paper_sd": 0.59, "faster_than_paper": 0.0, "incomplete": 0}
+    res.spread = {"A": row}
+    doc = calibration_markdown(res, TINY)
+    assert "| A | 0.30 | 0.50 | 0.59 | yes | 0% | 0 |" in doc and "trial_to_trial_sd" not in doc
+    res.spread = {"A": {**row, "within_sd": 0.6}}
+    doc = calibration_markdown(res, TINY)
+    assert "| A | 0.60 | 0.50 | 0.59 | **no** |" in doc and "Task A: trial_to_trial_sd" in doc

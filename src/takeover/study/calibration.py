@@ -39,7 +39,7 @@ from takeover.study.trials import TrialSpec, population_from_spec, run_trial, tr
 __all__ = [
     "CalibrationConfig", "CalibrationResult", "HYPER_PARAMETERS", "FORBIDDEN_STRATEGIES", "METRICS",
     "apply_hyper", "read_baseline_csv", "study_config", "run_trials", "summarise", "objective_value", "search",
-    "calibrate",
+    "trial_spread", "calibrate",
 ]
 
 #: Strategies the calibration must never run.
@@ -72,6 +72,8 @@ class CalibrationConfig(BaseModel):
     max_evals: int = Field(80, ge=0, le=2000, description="Nelder-Mead objective evaluations at most")
     sample_seed: int = Field(0, ge=0, description="seed of the Latin-hypercube sample")
     workers: int = Field(2, ge=1, le=8, description="worker processes (1 = in-process)")
+    repeats: int = Field(10, ge=2, le=100, description="trial seeds per participant of the trial-to-trial spread check "
+                         "(study seeds study_seed, study_seed + 1, ...)")
 
     @field_validator("strategy")
     @classmethod
@@ -99,6 +101,7 @@ class CalibrationResult:
     trials: list[dict] = field(default_factory=list)   # the shipped population's trials
     history: list[dict] = field(default_factory=list)
     elapsed_s: float = math.nan
+    spread: dict = field(default_factory=dict)          # task -> trial_spread row, the shipped population
 
     @property
     def summary(self) -> dict:
@@ -206,6 +209,39 @@ def _by_seed(trials: list[dict], paper: pd.DataFrame, tasks) -> dict[int, dict]:
     return {s: summarise([t for t in trials if t["pop_seed"] == s], paper, tasks) for s in seeds}
 
 
+def trial_spread(spec: PopulationSpec, cfg: CalibrationConfig, pool: ProcessPoolExecutor | None = None,
+                 paper: pd.DataFrame | None = None) -> dict[str, dict]:
+    """How much of the takeover-time spread is chance from trial to trial (a check, never fitted).
+
+    Every participant of the shipped population seed drives each task under ``cfg.repeats`` trial
+    seeds (study seeds ``cfg.study_seed`` onwards; the first is the calibration's own). With one
+    trial each, the variance across participants is the variance of the participants' means plus
+    the within-participant variance, so the paper's across-participant SD bounds the
+    within-participant SD its drivers can have had.
+
+    Returns, per task: ``within_sd`` (root mean of the participants' variances over the seeds),
+    ``means_sd`` (SD of the participants' means), ``paper_sd``, ``faster_than_paper`` (share of
+    trials completing sooner than the paper's fastest participant), ``incomplete`` (trials).
+    """
+    paper = read_baseline_csv() if paper is None else paper
+    tts = {task: np.full((cfg.n, cfg.repeats), np.nan) for task in cfg.tasks}  # participant x trial seed
+    for k in range(cfg.repeats):
+        for t in run_trials(spec, cfg.model_copy(update={"study_seed": cfg.study_seed + k}), pool, (cfg.seed,)):
+            tts[t["task"]][t["participant"] - 1, k] = t["takeover_time_s"]
+    out = {}
+    for task, tt in tts.items():
+        p = paper[paper.task == task]["takeover_time_s"].to_numpy(float)
+        done = np.isfinite(tt)
+        var = [np.var(r[np.isfinite(r)], ddof=1) for r in tt if np.isfinite(r).sum() > 1]
+        means = np.array([np.mean(r[np.isfinite(r)]) for r in tt if np.isfinite(r).any()])
+        out[task] = {"within_sd": float(np.sqrt(np.mean(var))) if var else math.nan,
+                     "means_sd": float(np.std(means, ddof=1)) if len(means) > 1 else math.nan,
+                     "paper_sd": float(np.std(p, ddof=1)),
+                     "faster_than_paper": float(np.mean(tt[done] < p.min())) if done.any() else math.nan,
+                     "incomplete": int((~done).sum())}
+    return out
+
+
 def search(evaluate, lo, hi, cfg: CalibrationConfig) -> np.ndarray:
     """The calibration's search: ``cfg.samples`` Latin-hypercube points (seed ``cfg.sample_seed``) of
     the box [lo, hi], then bounded Nelder-Mead from the best (``cfg.max_evals`` evaluations at most);
@@ -252,6 +288,7 @@ def calibrate(cfg: CalibrationConfig | None = None, base: PopulationSpec | None 
         trials = run_trials(spec, cfg, pool, cfg.seeds)
         summaries = _by_seed(trials, paper, cfg.tasks)
         holdout = _by_seed(run_trials(spec, cfg, pool, cfg.holdout_seeds), paper, cfg.tasks) if cfg.holdout_seeds else {}
+        spread = trial_spread(spec, cfg, pool, paper)
     finally:
         if pool is not None:
             pool.shutdown()
@@ -259,4 +296,4 @@ def calibrate(cfg: CalibrationConfig | None = None, base: PopulationSpec | None 
     return CalibrationResult(spec=spec, hyper=dict(zip(HYPER_PARAMETERS, map(float, x_best))), objective=f,
                              evaluations=len(history), summaries=summaries, holdout=holdout,
                              trials=[t for t in trials if t["pop_seed"] == cfg.seed], history=history,
-                             elapsed_s=time.perf_counter() - t0)
+                             elapsed_s=time.perf_counter() - t0, spread=spread)

@@ -12,7 +12,7 @@ from takeover.metrics.trial import TORQUE_ONSET_NM
 from takeover.study.calibration import METRICS, ONSET_LIMIT_S, CalibrationConfig, CalibrationResult
 from takeover.study.calibration_space import HYPERS
 
-__all__ = ["ONSET_LIMIT_S", "population_file_dict", "write_population_file", "acceptance", "seed_checks",
+__all__ = ["ONSET_LIMIT_S", "population_file_dict", "write_population_file", "acceptance", "seed_checks", "spread_checks",
            "calibration_markdown", "write_calibration_doc", "load_shipped", "shipped_spec", "result_from_file"]
 
 
@@ -33,7 +33,8 @@ def population_file_dict(result: CalibrationResult, cfg: CalibrationConfig) -> d
         "calibration": {"config": cfg.model_dump(), "hyper": result.hyper, "objective": result.objective,
                         "evaluations": result.evaluations,
                         "summaries": {str(k): v for k, v in result.summaries.items()},
-                        "holdout": {str(k): v for k, v in result.holdout.items()}, "trials": result.trials},
+                        "holdout": {str(k): v for k, v in result.holdout.items()}, "trials": result.trials,
+                        "spread": result.spread},
     }
 
 
@@ -73,6 +74,28 @@ def seed_checks(summary: dict) -> dict[str, dict[str, bool]]:
         out[task] = {"mean_within_1sd": bool(abs(tt["sim_mean"] - tt["paper_mean"]) <= tt["paper_sd"]),
                      "sd_ratio_0.5_2": bool(0.5 <= tt["sim_sd"] / tt["paper_sd"] <= 2.0)}
     return out
+
+
+def spread_checks(spread: dict) -> dict[str, bool]:
+    """Per task: the within-participant SD of the takeover time at most the paper's across-participant SD."""
+    return {task: bool(r["within_sd"] <= r["paper_sd"]) for task, r in spread.items()}
+
+
+def _spread_table(spread: dict, n_seeds: int) -> list[str]:
+    ok = spread_checks(spread)
+    return [
+        "## Trial-to-trial spread of the shipped population (a check, never fitted)", "",
+        f"Each participant drives each task under {n_seeds} trial seeds (`takeover.study.calibration.trial_spread`).",
+        "With one trial per participant, the variance across participants is the variance of the participants'",
+        "means plus the within-participant variance, so the paper's across-participant SD bounds the",
+        "within-participant SD its drivers can have had.", "",
+        "| task | within-participant SD [s] | SD of participant means [s] | paper's SD [s] | within <= paper | "
+        "trials faster than the paper's fastest | trials incomplete |",
+        "|---|---|---|---|---|---|---|",
+        *[f"| {t} | {_f(r['within_sd'])} | {_f(r['means_sd'])} | {_f(r['paper_sd'])} | {_yn(ok[t])} | "
+          f"{r['faster_than_paper']:.0%} | {r['incomplete']} |" for t, r in spread.items()],
+        "",
+    ]
 
 
 def _f(v, nd: int = 2) -> str:
@@ -162,7 +185,10 @@ def calibration_markdown(result: CalibrationResult, cfg: CalibrationConfig) -> s
     lines += _seed_table("## Every fitted population seed", result.summaries, cfg.tasks)
     if result.holdout:
         lines += _seed_table("## Held-out population seeds (never fitted)", result.holdout, cfg.tasks)
+    if result.spread:
+        lines += _spread_table(result.spread, cfg.repeats)
     failed = [f"Task {t}: {k}" for t, c in acc.items() for k, ok in c.items() if not ok]
+    failed += [f"Task {t}: trial_to_trial_sd" for t, ok in spread_checks(result.spread).items() if not ok]
     lines += ["## Checks not met on the shipped population", "",
               ("; ".join(failed) + ". Why: `docs/driver-model.md`, section *What the model does not reproduce*.")
               if failed else "None.", ""]
@@ -199,5 +225,5 @@ def result_from_file(data: dict) -> tuple[CalibrationResult, CalibrationConfig]:
                             objective=c["objective"], evaluations=c["evaluations"],
                             summaries=ordered(c["summaries"], cfg.seeds),
                             holdout=ordered(c.get("holdout", {}), cfg.holdout_seeds),
-                            trials=c["trials"])
+                            trials=c["trials"], spread=c.get("spread", {}))
     return res, cfg
