@@ -150,8 +150,21 @@ def test_no_prior_can_leave_its_cited_range(x):
     spec = cal.apply_hyper(PopulationSpec(), x)
     for h in HYPERS:
         d = getattr(spec, h.field)
-        got = {"mean": d.mean, "mean_keep_sd": d.mean, "sd": d.sd, "cv": d.sd / abs(d.mean) if d.mean else 0.0}[h.what]
+        if h.what == "value":
+            got = d
+        else:
+            got = {"mean": d.mean, "mean_keep_sd": d.mean, "sd": d.sd, "cv": d.sd / abs(d.mean) if d.mean else 0.0}[h.what]
         assert h.low - 1e-12 <= got <= h.high + 1e-12, h.name
+
+
+def test_a_value_prior_sets_the_population_constant_and_nothing_else():
+    base = PopulationSpec()
+    x = [0.5 * (h.low + h.high) for h in HYPERS]
+    x[cal.HYPER_PARAMETERS.index("far_time_s")] = 1.2
+    x[cal.HYPER_PARAMETERS.index("gain_far")] = 99.0  # clipped to its range
+    spec = cal.apply_hyper(base, x)
+    assert spec.far_time_s == 1.2 and spec.gain_far == 10.0
+    assert spec.near_time_s == base.near_time_s and spec.gain_near == base.gain_near
 
 
 def test_apply_hyper_keeps_the_coefficient_of_variation_of_a_mean_only_prior():

@@ -23,15 +23,16 @@ class Hyper:
     Attributes
     ----------
     name : its name in reports and ``population.json``.
-    field : the :class:`PopulationSpec` distribution it moves.
-    what : ``"mean"`` (the coefficient of variation is kept), ``"mean_keep_sd"``, ``"sd"`` or ``"cv"``.
+    field : the :class:`PopulationSpec` distribution (or, for ``"value"``, the scalar) it moves.
+    what : ``"mean"`` (the coefficient of variation is kept), ``"mean_keep_sd"``, ``"sd"``, ``"cv"``,
+        or ``"value"`` (a population constant such as a look-ahead time).
     low, high : the cited range [unit of the parameter].
     source : where the range comes from.
     """
 
     name: str
     field: str
-    what: Literal["mean", "mean_keep_sd", "sd", "cv"]
+    what: Literal["mean", "mean_keep_sd", "sd", "cv", "value"]
     low: float
     high: float
     source: str
@@ -60,6 +61,12 @@ HYPERS: tuple[Hyper, ...] = (
           "Jones, Hamilton & Wolpert 2002), larger right after the handover"),
     Hyper("remnant_unaware_mean_Nm", "remnant_unaware_Nm", "mean", 0.05, 0.6,
           "driver remnant: the part of steering not explained by the control law (McRuer & Jex 1967)"),
+    Hyper("far_time_s", "far_time_s", "value", 0.75, 2.0,
+          "Land & Horwood 1995 (a distant road region guides steering; the preview of driver models is typically "
+          "about 1 s) up to Salvucci & Gray 2004's far point seconds ahead (the tangent point or a lead car)"),
+    Hyper("gain_far", "gain_far", "value", 3.0, 10.0,
+          "two-point gains are identified per driver (Salvucci & Gray 2004; Sentouh et al. 2009); "
+          "a factor of 2 either way of the nominal 5"),
 )
 
 #: Names in the order of the search vector.
@@ -73,9 +80,12 @@ def bounds(hypers: tuple[Hyper, ...] = HYPERS) -> tuple[list[float], list[float]
 
 def apply_hyper(spec: PopulationSpec, x, hypers: tuple[Hyper, ...] = HYPERS) -> PopulationSpec:
     """``spec`` with the hyper-parameters set from ``x`` (each clipped into its cited range)."""
-    fields = {}
+    fields, values = {}, {}
     for h, v in zip(hypers, x):
         v = min(max(float(v), h.low), h.high)
+        if h.what == "value":
+            values[h.field] = v
+            continue
         d = fields.get(h.field) or getattr(spec, h.field).model_dump()
         if h.what == "mean":
             cv = d["sd"] / d["mean"] if d["mean"] else 0.0
@@ -87,4 +97,5 @@ def apply_hyper(spec: PopulationSpec, x, hypers: tuple[Hyper, ...] = HYPERS) -> 
         else:
             d["sd"] = abs(d["mean"]) * v
         fields[h.field] = d
-    return spec.model_copy(update={f: type(getattr(spec, f)).model_validate(d) for f, d in fields.items()})
+    update = {f: type(getattr(spec, f)).model_validate(d) for f, d in fields.items()}
+    return PopulationSpec.model_validate({**spec.model_dump(), **update, **values})
