@@ -208,10 +208,12 @@ def test_shipped_trial_to_trial_spread_reproduces():
     shipped = load_shipped()
     cfg = cal.CalibrationConfig.model_validate(shipped["calibration"]["config"]).model_copy(update={"workers": 1})
     got = cal.trial_spread(PopulationSpec.model_validate(shipped["spec"]), cfg)
+    one_trial = 1.0 / (cfg.n * cfg.repeats)  # a trial at a boundary may round the other way on another CPU
     for task, want in shipped["calibration"]["spread"].items():
-        for k in ("within_sd", "means_sd", "paper_sd", "faster_than_paper"):
+        for k in ("within_sd", "means_sd", "paper_sd"):
             assert np.isclose(got[task][k], want[k], rtol=CROSS_MACHINE_RTOL, atol=0), (task, k)
-        assert got[task]["incomplete"] == want["incomplete"]
+        assert abs(got[task]["faster_than_paper"] - want["faster_than_paper"]) <= one_trial + 1e-12
+        assert abs(got[task]["incomplete"] - want["incomplete"]) <= 1
 
 
 def test_late_torque_onset_in_task_a_is_penalised_by_its_excess():
