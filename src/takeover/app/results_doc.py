@@ -14,15 +14,10 @@ import pandas as pd
 
 from takeover.errors import InputFileError
 from takeover.io.files import atomic_write_text
-from takeover.study.paper import TABLE_METRICS, baseline_participants
+from takeover.study.paper import METRIC_LABELS, TABLE_METRICS, baseline_participants
 
 __all__ = ["results_markdown", "write_results_doc"]
 
-_LABELS = {
-    "takeover_time_s": "takeover time [s]", "torque_mean_Nm": "mean T_H [N m]", "torque_sd_Nm": "SD of T_H [N m]",
-    "sw_angle_mean_deg": "mean theta_sw [deg]", "sw_angle_sd_deg": "SD of theta_sw [deg]",
-    "yaw_rate_mean_deg_s": "mean yaw rate [deg/s]", "yaw_rate_sd_deg_s": "SD of yaw rate [deg/s]",
-}
 
 
 def _read(path: Path) -> pd.DataFrame:
@@ -45,7 +40,7 @@ def _prediction_table(stats: pd.DataFrame, metrics: pd.DataFrame) -> list[str]:
         for m in TABLE_METRICS:
             r = stats[(stats.task == task) & (stats.metric == m)].iloc[0]
             pm = _ms(p[m].mean(), p[m].std(ddof=1)) if len(p) else "n/a"
-            lines.append(f"| {task} | {_LABELS[m]} | {pm} | {_ms(r.mean_a, r.sd_a)} | {_ms(r.mean_b, r.sd_b)} | "
+            lines.append(f"| {task} | {METRIC_LABELS[m]} | {pm} | {_ms(r.mean_a, r.sd_a)} | {_ms(r.mean_b, r.sd_b)} | "
                          f"{r.diff_mean:+.2f} [{r.ci95_low:+.2f}, {r.ci95_high:+.2f}] | {r.p:.2g} | "
                          f"{'yes' if r.p < 0.01 else 'no'} |")
     done = metrics.groupby(["task", "strategy"])["completed"].apply(lambda c: f"{int(c.astype(bool).sum())} of {len(c)}")

@@ -9,18 +9,12 @@ from pathlib import Path
 from takeover.driver.spec import PopulationSpec
 from takeover.io.files import atomic_write_json, atomic_write_text
 from takeover.metrics.trial import TORQUE_ONSET_NM
-from takeover.study.calibration import METRICS, ONSET_LIMIT_S, CalibrationConfig, CalibrationResult
+from takeover.study.calibration import METRICS, ONSET_LIMIT_S, ONSET_SCALE_S, CalibrationConfig, CalibrationResult
 from takeover.study.calibration_space import HYPERS
+from takeover.study.paper import METRIC_LABELS
 
 __all__ = ["ONSET_LIMIT_S", "population_file_dict", "write_population_file", "acceptance", "seed_checks", "spread_checks",
            "calibration_markdown", "write_calibration_doc", "load_shipped", "shipped_spec", "result_from_file"]
-
-
-LABELS = {
-    "takeover_time_s": "takeover time [s]", "torque_mean_Nm": "mean T_H [N m]", "torque_sd_Nm": "SD of T_H [N m]",
-    "sw_angle_mean_deg": "mean theta_sw [deg]", "sw_angle_sd_deg": "SD of theta_sw [deg]",
-    "yaw_rate_mean_deg_s": "mean yaw rate [deg/s]", "yaw_rate_sd_deg_s": "SD of yaw rate [deg/s]",
-}
 
 
 def population_file_dict(result: CalibrationResult, cfg: CalibrationConfig) -> dict:
@@ -114,7 +108,7 @@ def _task_table(task: str, row: dict, checks: dict) -> list[str]:
         r = row[m]
         ratio = r["sim_sd"] / r["paper_sd"] if r["paper_sd"] else math.nan
         corr = "" if m == "takeover_time_s" else f"{_f(r['paper_r_tt'])} / {_f(r['sim_r_tt'])}"
-        lines.append(f"| {LABELS[m]} | {_f(r['paper_mean'])} +- {_f(r['paper_sd'])} | {_f(r['sim_mean'])} +- "
+        lines.append(f"| {METRIC_LABELS[m]} | {_f(r['paper_mean'])} +- {_f(r['paper_sd'])} | {_f(r['sim_mean'])} +- "
                      f"{_f(r['sim_sd'])} | {_yn(checks[m + ':mean'])} | {_f(ratio)} | {_yn(checks[m + ':sd'])} | {corr} |")
     lines += ["", f"Takeover times, two-sample KS against the paper: D = {_f(row['ks_statistic'], 3)}, "
                   f"p = {_f(row['ks_pvalue'], 3)} ({'passes' if checks['ks_p_above_0.05'] else '**fails**'} p > 0.05). "
@@ -158,8 +152,9 @@ def calibration_markdown(result: CalibrationResult, cfg: CalibrationConfig) -> s
         "squared log ratios of the across-participant SDs (both weight 4 for the takeover time, the primary",
         "outcome), squared differences of each window statistic's",
         "correlation with the takeover time (weight 0.5), the squared KS distance of the takeover times",
-        "(weight 4), one per trial that never completes, and in Task A ((onset - 3 s) / 0.25 s)^2 when the mean",
-        "torque onset is later than 3 s after the TOR (`takeover.study.calibration.objective_value`).",
+        f"(weight 4), one per trial that never completes, and in Task A ((onset - {ONSET_LIMIT_S:g} s) / "
+        f"{ONSET_SCALE_S:g} s)^2 when the mean",
+        f"torque onset is later than {ONSET_LIMIT_S:g} s after the TOR (`takeover.study.calibration.objective_value`).",
         f"The objective is the mean over the population seeds {', '.join(map(str, cfg.seeds))} (n = {cfg.n} each;",
         f"seed {cfg.seed} is the shipped population); seeds {', '.join(map(str, cfg.holdout_seeds)) or 'none'} are never",
         "fitted and only reported. The trials are those of a default `takeover reproduce` (study seed",

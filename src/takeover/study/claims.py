@@ -7,16 +7,10 @@ from __future__ import annotations
 
 import pandas as pd
 
+from takeover.study.paper import METRIC_LABELS
 from takeover.study.stats import ALPHA
 
-__all__ = ["CLAIMS", "CLAIM_LABELS", "claim_holds", "claims_rows"]
-
-#: Labels of the metrics the claims name.
-CLAIM_LABELS = {
-    "takeover_time_s": "takeover time [s]", "torque_sd_Nm": "SD of T_H [N m]", "sw_angle_sd_deg": "SD of theta_sw [deg]",
-    "yaw_rate_sd_deg_s": "SD of yaw rate [deg/s]", "torque_mean_Nm": "mean T_H [N m]",
-    "sw_angle_mean_deg": "mean theta_sw [deg]",
-}
+__all__ = ["CLAIMS", "claim_holds", "claims_rows"]
 
 #: The paper's qualitative results for the proposed arm (Results; Discussion), per task:
 #: (metric, what it says). "lower": proposed - baseline < 0 with paired p < 0.01;
@@ -43,7 +37,7 @@ def claims_rows(stats: pd.DataFrame) -> pd.DataFrame:
             r = s[(s["task"] == task) & (s["metric"] == m)]
             if len(r):
                 r = r.iloc[0]
-                rows.append({"task": task, "metric": CLAIM_LABELS[m], "paper": what,
+                rows.append({"task": task, "metric": METRIC_LABELS[m], "paper": what,
                              "proposed - baseline": f"{r['diff_mean']:+.3f}", "p (t)": f"{r['p']:.2g}",
                              "reproduced": "yes" if claim_holds(r, what) else "no"})
     return pd.DataFrame(rows)

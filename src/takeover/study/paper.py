@@ -9,7 +9,7 @@ import pandas as pd
 
 from takeover.errors import InputFileError
 
-__all__ = ["TABLE_METRICS", "TABLE_LABELS", "PAPER_TEXT_BASELINE", "baseline_participants", "paper_aggregate"]
+__all__ = ["TABLE_METRICS", "TABLE_LABELS", "METRIC_LABELS", "PAPER_TEXT_BASELINE", "baseline_participants", "paper_aggregate"]
 
 #: Columns of Supplementary Tables 1-2, in order.
 TABLE_METRICS = ("takeover_time_s", "torque_mean_Nm", "torque_sd_Nm", "sw_angle_mean_deg",
@@ -19,6 +19,12 @@ TABLE_LABELS = {
     "torque_sd_Nm": "Torque SD (Nm)", "sw_angle_mean_deg": "SW angle mean (deg)",
     "sw_angle_sd_deg": "SW angle SD (deg)", "yaw_rate_mean_deg_s": "Yaw rate mean (deg/s)",
     "yaw_rate_sd_deg_s": "Yaw rate SD (deg/s)",
+}
+#: The same columns as this project's reports and docs name them.
+METRIC_LABELS = {
+    "takeover_time_s": "takeover time [s]", "torque_mean_Nm": "mean T_H [N m]", "torque_sd_Nm": "SD of T_H [N m]",
+    "sw_angle_mean_deg": "mean theta_sw [deg]", "sw_angle_sd_deg": "SD of theta_sw [deg]",
+    "yaw_rate_mean_deg_s": "mean yaw rate [deg/s]", "yaw_rate_sd_deg_s": "SD of yaw rate [deg/s]",
 }
 
 #: Baseline mean +- SD across participants as printed in the Results section.

@@ -8,7 +8,8 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from takeover.study.claims import CLAIM_LABELS, CLAIMS, claim_holds
+from takeover.study.claims import CLAIMS, claim_holds
+from takeover.study.paper import METRIC_LABELS
 from takeover.study.config import PAPER_TASKS
 from takeover.study.sensitivity import HEADLINE_METRICS
 from takeover.study.stats import ALPHA
@@ -90,7 +91,7 @@ def sensitivity_markdown(df: pd.DataFrame, n: int) -> str:
               "| task | metric | paper | nominal difference (p) | reproduced (nominal) | cases reproducing |",
               "|---|---|---|---|---|---|"]
     for _, r in cl.iterrows():
-        lines.append(f"| {r['task']} | {CLAIM_LABELS[r['metric']]} | {r['claim']} | {_f(r['nominal_diff'])} "
+        lines.append(f"| {r['task']} | {METRIC_LABELS[r['metric']]} | {r['claim']} | {_f(r['nominal_diff'])} "
                      f"(p = {r['nominal_p']:.2g}) | {'yes' if r['nominal'] else '**no**'} | "
                      f"{r['cases_holding']} of {r['cases']} |")
     return "\n".join(lines) + "\n"
@@ -126,7 +127,7 @@ def plot_tornado(df: pd.DataFrame, stem: Path, formats=("png",)) -> Path:
             ax.axvline(0.0, color="tab:red", lw=0.8, ls="--")
             ax.use_sticky_edges = False  # a bar stuck to the axis edge looks cut off
             ax.margins(x=0.06)
-            ax.set_title(f"Task {task}: {CLAIM_LABELS[m]}", fontsize=9)
+            ax.set_title(f"Task {task}: {METRIC_LABELS[m]}", fontsize=9)
             ax.tick_params(labelsize=8)
             ax.xaxis.set_major_locator(MaxNLocator(4))
             ax.set_yticks(y)
