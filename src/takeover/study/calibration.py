@@ -232,9 +232,10 @@ def trial_spread(spec: PopulationSpec, cfg: CalibrationConfig, pool: ProcessPool
     for task, tt in tts.items():
         p = paper[paper.task == task]["takeover_time_s"].to_numpy(float)
         done = np.isfinite(tt)
-        var = [np.var(r[np.isfinite(r)], ddof=1) for r in tt if np.isfinite(r).sum() > 1]
-        means = np.array([np.mean(r[np.isfinite(r)]) for r in tt if np.isfinite(r).any()])
-        out[task] = {"within_sd": float(np.sqrt(np.mean(var))) if var else math.nan,
+        runs = done.sum(axis=1)  # completed trials per participant
+        var = np.nanvar(tt[runs > 1], axis=1, ddof=1)
+        means = np.nanmean(tt[runs > 0], axis=1)
+        out[task] = {"within_sd": float(np.sqrt(np.mean(var))) if len(var) else math.nan,
                      "means_sd": float(np.std(means, ddof=1)) if len(means) > 1 else math.nan,
                      "paper_sd": float(np.std(p, ddof=1)),
                      "faster_than_paper": float(np.mean(tt[done] < p.min())) if done.any() else math.nan,
