@@ -64,3 +64,33 @@ def test_load_rejects_bad_files(tmp_path):
 def test_bad_size():
     with pytest.raises(ConfigError, match="n: must be"):
         Population(0)
+
+
+def test_the_driver_learns_the_car_of_the_study():
+    """A study on another car: its drivers' practice drive was in that car, so their felt stiffness is its."""
+    import numpy as np
+
+    from takeover.driver.human import felt_centring_stiffness
+    from takeover.road.library import load_scenario
+    from takeover.study.config import StudyConfig
+    from takeover.study.trials import TrialSpec, run_trial
+    from takeover.vehicle.params import VehicleParams
+
+    soft = VehicleParams(assist_gain=1.5)
+    sc = load_scenario("A")
+    drv = Population(2).make_driver(1, vehicle=soft)
+    drv.reset(sc, np.random.default_rng(0))
+    assert drv.feel_Nm_rad == pytest.approx(felt_centring_stiffness(soft, sc.speed_m_s))
+    assert drv.feel_Nm_rad > felt_centring_stiffness(VehicleParams(), sc.speed_m_s) * 1.1
+
+    seen = []
+
+    class Recording(Population):
+        def make_driver(self, participant, vehicle=None):
+            seen.append(vehicle)
+            return super().make_driver(participant, vehicle)
+
+    cfg = StudyConfig(participants=2, tasks=("A",), strategies=("baseline",), duration_s=6.0,
+                      sim={"vehicle": soft.model_dump()})
+    run_trial(TrialSpec(0, 0, 1, "A", "baseline", 1), cfg.model_dump_json(), Recording(2), keep_trace=False)
+    assert seen == [soft]

@@ -85,7 +85,7 @@ def resolve_trial(task: str, strategy: str, config: Path | SimConfig | None = No
 
         study_seed = 0 if study_seed is None else study_seed
         pop_seed = DEFAULT_SEED if population_seed is None else population_seed
-        driver = Population(participant, pop_seed).make_driver(participant)
+        driver = Population(participant, pop_seed).make_driver(participant, vehicle=cfg.vehicle)
         seed = trial_seed(study_seed, task, participant)
     elif driver is None:
         driver = default_driver(strategy)

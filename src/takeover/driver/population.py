@@ -15,6 +15,7 @@ from takeover.driver.spec import Z_FIELDS, PopulationSpec, draw_params
 from takeover.errors import ConfigError, InputFileError
 from takeover.io.config import validation_message
 from takeover.io.files import atomic_write_json
+from takeover.vehicle.params import VehicleParams
 
 __all__ = ["Population", "DEFAULT_SEED", "default_spec", "participant_scores"]
 
@@ -64,9 +65,9 @@ class Population:
     def __iter__(self):
         return iter(self._params)
 
-    def make_driver(self, participant: int) -> HumanDriver:
-        """A fresh :class:`HumanDriver` for ``participant``."""
-        return HumanDriver(self[participant])
+    def make_driver(self, participant: int, vehicle: VehicleParams | None = None) -> HumanDriver:
+        """A fresh :class:`HumanDriver` for ``participant`` who practised in ``vehicle`` (default: the paper's)."""
+        return HumanDriver(self[participant], vehicle=vehicle)
 
     def to_records(self) -> list[dict]:
         """One flat dict per participant."""

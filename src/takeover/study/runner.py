@@ -63,7 +63,7 @@ def run_study(cfg: StudyConfig, out: str | Path, jobs: int | None = None, execut
     out : output directory; reopened if it holds the same study, refused if another.
     jobs, executor, scheduler : where trials run (see :func:`~takeover.study.executors.execute`).
     quiet : no progress bar.
-    population : object with ``make_driver(i)``; default: the package population.
+    population : object with ``make_driver(i, vehicle)``; default: the package population.
     figures : also draw figures and embed them in the report.
     figure_formats : figure files to write: PNG always (embedded in report.html), plus
         e.g. ``"pdf"`` or ``"svg"``.

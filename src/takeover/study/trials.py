@@ -85,7 +85,7 @@ def run_trial(spec: TrialSpec, cfg_json: str, population=None, keep_trace: bool 
     ----------
     spec : the trial.
     cfg_json : ``StudyConfig.model_dump_json()`` (a string pickles cheaply everywhere).
-    population : object with ``make_driver(i)``; default: the package population
+    population : object with ``make_driver(i, vehicle)``; default: the package population
         ``Population(participants, seed)``.
     keep_trace : False returns empty bytes instead of the trace (metrics only: faster).
 
@@ -101,7 +101,7 @@ def run_trial(spec: TrialSpec, cfg_json: str, population=None, keep_trace: bool 
     cfg = StudyConfig.model_validate_json(cfg_json)
     scenario = _scenario(spec.task, json.dumps(cfg.sim.scenario.model_dump(), sort_keys=True))
     pop = population if population is not None else default_population(cfg.participants, cfg.population_seed)
-    driver = pop.make_driver(spec.participant)
+    driver = pop.make_driver(spec.participant, vehicle=cfg.sim.vehicle)  # its practice drive was in this car
     trace = simulate(scenario, spec.strategy, driver=driver, seed=spec.seed, config=cfg.sim,
                      duration_s=cfg.duration_s)
     row = {"task": task_label(spec.task), "strategy": spec.strategy, "participant": spec.participant,
