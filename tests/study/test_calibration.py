@@ -266,3 +266,22 @@ def test_a_trial_to_trial_spread_beyond_the_papers_is_reported_as_a_check_not_me
     res.spread = {"A": {**row, "within_sd": 0.6}}
     doc = calibration_markdown(res, TINY)
     assert "| A | 0.60 | 0.50 | 0.59 | **no** |" in doc and "Task A: trial_to_trial_sd" in doc
+
+
+def test_the_report_sets_the_window_means_against_the_vehicle():
+    """Deviation S5 in the report: the paper's and the shipped population's pairs of window means."""
+    from takeover.study.calibration_report import calibration_markdown, load_shipped, result_from_file
+
+    res, cfg = result_from_file(load_shipped())
+    doc = calibration_markdown(res, cfg)
+    sec = doc[doc.index("## Window means against the vehicle"):doc.index("## Checks not met")]
+    row = next(line for line in sec.splitlines() if line.startswith("| A | mean yaw rate"))
+    paper_r, paper_sd = (float(v.split()[0]) for v in row.split("|")[3].split(","))
+    sim_r, sim_sd = (float(v.split()[0]) for v in row.split("|")[4].split(","))
+    assert paper_r == pytest.approx(-0.30, abs=0.005) and paper_sd == pytest.approx(0.493, abs=0.001)
+    # the model's participants lie on the vehicle's line: the window length alone moves them along it
+    assert sim_r > 0.9 and sim_sd < 0.05
+    assert "| B | mean T_H [N m] on mean yaw rate [deg/s] |" in sec and "16 of 26 |" in sec
+    # another table of baseline data: the paper's side follows it
+    other = cal.read_baseline_csv().assign(yaw_rate_mean_deg_s=lambda d: 0.2 * d.sw_angle_mean_deg)
+    assert "+1.00, 0.000 deg/s" in calibration_markdown(res, cfg, other)

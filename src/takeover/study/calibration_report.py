@@ -9,9 +9,15 @@ from pathlib import Path
 from takeover.driver.spec import PopulationSpec
 from takeover.io.files import atomic_write_json, atomic_write_text
 from takeover.metrics.trial import TORQUE_ONSET_NM
-from takeover.study.calibration import METRICS, ONSET_LIMIT_S, ONSET_SCALE_S, CalibrationConfig, CalibrationResult
+import numpy as np
+
+from takeover.road.library import load_scenario
+from takeover.study.calibration import (METRICS, ONSET_LIMIT_S, ONSET_SCALE_S, CalibrationConfig, CalibrationResult,
+                                        read_baseline_csv)
 from takeover.study.calibration_space import HYPERS
 from takeover.study.paper import METRIC_LABELS
+from takeover.vehicle.params import VehicleParams
+from takeover.vehicle.window_means import scatter_about_line, window_gains
 
 __all__ = ["ONSET_LIMIT_S", "population_file_dict", "write_population_file", "acceptance", "seed_checks", "spread_checks",
            "calibration_markdown", "write_calibration_doc", "load_shipped", "shipped_spec", "result_from_file"]
@@ -92,6 +98,46 @@ def _spread_table(spread: dict, n_seeds: int) -> list[str]:
     ]
 
 
+#: (task, x column, y column, unit of y) of the window-mean pairs eq. 2 ties together (deviation S5)
+_LINES = (("A", "sw_angle_mean_deg", "yaw_rate_mean_deg_s", "deg/s"),
+          ("A", "yaw_rate_mean_deg_s", "torque_mean_Nm", "N m"),
+          ("B", "yaw_rate_mean_deg_s", "torque_mean_Nm", "N m"))
+
+
+def _vehicle_table(trials: list[dict], paper) -> list[str]:
+    """The paper's and the shipped population's pairs of window means against the vehicle's identities."""
+    sc = load_scenario("A")
+    g = window_gains(VehicleParams(), sc.speed_m_s)
+    slope = {"yaw_rate_mean_deg_s": g.yaw_per_angle_1_s, "torque_mean_Nm": np.radians(g.torque_per_angle_Nm / g.yaw_per_angle_1_s)}
+    rows = []
+    for task, x, y, unit in _LINES:
+        sim = [t for t in trials if t["task"] == task]
+        p = paper[paper.task == task]
+        if len(sim) < 3 or len(p) < 3:
+            continue
+        px, py = p[x].to_numpy(float), p[y].to_numpy(float)
+        rp = scatter_about_line(px, py, slope[y])
+        rs = scatter_about_line(np.array([t[x] for t in sim]), np.array([t[y] for t in sim]), slope[y])
+        above = f"{int((py - slope[y] * px > 0.02).sum())} of {len(py)}" if y == "torque_mean_Nm" else "-"
+        rows.append(f"| {task} | {METRIC_LABELS[y]} on {METRIC_LABELS[x]} | {rp[0]:+.2f}, {rp[3]:.3f} {unit} | "
+                    f"{rs[0]:+.2f}, {rs[3]:.3f} {unit} | {above} |")
+    if not rows:
+        return []
+    return [
+        "## Window means against the vehicle (deviation S5)", "",
+        f"At a constant speed ({sc.speed_m_s:g} m/s) the single-track model ties a window's means together exactly, up to",
+        "terms in the window's end states (`takeover.vehicle.window_means`): the mean yaw rate is",
+        f"{g.yaw_per_angle_1_s:.3f} deg/s per deg of mean steering angle, the mean driver plus automation torque",
+        f"{slope['torque_mean_Nm']:.3f} N m per deg/s of mean yaw rate. Across participants the first pair lies on one",
+        "line of positive slope: scatter about the best such line is not the vehicle's motion, and no driver model",
+        "can produce it. The driver torque lies below its line by the automation's mean torque, which the baseline",
+        "keeps >= 0 in Task A's curve and about 0 in Task B: a participant above it is out of reach as well.", "",
+        "| task | pair of window means | paper: correlation, least scatter | shipped population: correlation, "
+        "least scatter | paper: participants more than 0.02 above the line |",
+        "|---|---|---|---|---|", *rows, "",
+    ]
+
+
 def _f(v, nd: int = 2) -> str:
     return "n/a" if v is None or (isinstance(v, float) and math.isnan(v)) else f"{v:.{nd}f}"
 
@@ -133,8 +179,9 @@ def _seed_table(title: str, summaries: dict, tasks) -> list[str]:
     return lines + [""]
 
 
-def calibration_markdown(result: CalibrationResult, cfg: CalibrationConfig) -> str:
-    """The calibration report: what was fitted, how well, on fitted and held-out population seeds."""
+def calibration_markdown(result: CalibrationResult, cfg: CalibrationConfig, paper=None) -> str:
+    """The calibration report: what was fitted, how well, on fitted and held-out population seeds.
+    ``paper``: the per-participant baseline data fitted (default: the shipped copy)."""
     acc = acceptance(result.summary)
     took = f"{result.elapsed_s / 60.0:.1f} min" if math.isfinite(result.elapsed_s) else "wall time not recorded"
     lines = [
@@ -182,10 +229,12 @@ def calibration_markdown(result: CalibrationResult, cfg: CalibrationConfig) -> s
         lines += _seed_table("## Held-out population seeds (never fitted)", result.holdout, cfg.tasks)
     if result.spread:
         lines += _spread_table(result.spread, cfg.repeats)
+    lines += _vehicle_table(result.trials, read_baseline_csv() if paper is None else paper)
     failed = [f"Task {t}: {k}" for t, c in acc.items() for k, ok in c.items() if not ok]
     failed += [f"Task {t}: trial_to_trial_sd" for t, ok in spread_checks(result.spread).items() if not ok]
     lines += ["## Checks not met on the shipped population", "",
-              ("; ".join(failed) + ". Why: `docs/driver-model.md`, section *What the model does not reproduce*.")
+              ("; ".join(failed) + ". Why: `docs/driver-model.md`, section *What the model does not reproduce*; "
+               "which of them one vehicle at one speed rules out: `docs/deviations.md`, S5.")
               if failed else "None.", ""]
     return "\n".join(lines)
 
