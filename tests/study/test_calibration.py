@@ -212,7 +212,8 @@ def test_shipped_trial_to_trial_spread_reproduces():
     for task, want in shipped["calibration"]["spread"].items():
         for k in ("within_sd", "means_sd", "paper_sd"):
             assert np.isclose(got[task][k], want[k], rtol=CROSS_MACHINE_RTOL, atol=0), (task, k)
-        assert abs(got[task]["faster_than_paper"] - want["faster_than_paper"]) <= one_trial + 1e-12
+        for k in ("faster_than_paper", "slower_than_paper"):
+            assert abs(got[task][k] - want[k]) <= one_trial + 1e-12, (task, k)
         assert abs(got[task]["incomplete"] - want["incomplete"]) <= 1
 
 
@@ -253,16 +254,18 @@ def test_trial_spread_splits_the_takeover_time_spread_into_within_and_between_pa
     p = paper[paper.task == "A"]["takeover_time_s"].to_numpy(float)
     assert got["paper_sd"] == pytest.approx(np.std(p, ddof=1), rel=1e-12)
     assert got["faster_than_paper"] == pytest.approx(np.mean(tt < p.min())) and got["incomplete"] == 0
+    assert got["slower_than_paper"] == pytest.approx(np.mean(tt > p.max()))
 
 
 def test_a_trial_to_trial_spread_beyond_the_papers_is_reported_as_a_check_not_met():
     from takeover.study.calibration_report import calibration_markdown
 
     res = cal.calibrate(TINY)
-    row = {"within_sd": 0.3, "means_sd": 0.5, "paper_sd": 0.59, "faster_than_paper": 0.0, "incomplete": 0}
+    row = {"within_sd": 0.3, "means_sd": 0.5, "paper_sd": 0.59, "faster_than_paper": 0.0, "slower_than_paper": 0.25,
+           "incomplete": 0}
     res.spread = {"A": row}
     doc = calibration_markdown(res, TINY)
-    assert "| A | 0.30 | 0.50 | 0.59 | yes | 0% | 0 |" in doc and "trial_to_trial_sd" not in doc
+    assert "| A | 0.30 | 0.50 | 0.59 | yes | 0% | 25% | 0 |" in doc and "trial_to_trial_sd" not in doc
     res.spread = {"A": {**row, "within_sd": 0.6}}
     doc = calibration_markdown(res, TINY)
     assert "| A | 0.60 | 0.50 | 0.59 | **no** |" in doc and "Task A: trial_to_trial_sd" in doc

@@ -24,15 +24,15 @@ def main() -> None:
         "remnant_unaware_Nm": spec.remnant_unaware_Nm.model_copy(update={"mean": 1e-12, "sd": 0.0}),
         "signal_noise_unaware": spec.signal_noise_unaware.model_copy(update={"mean": 0.0, "sd": 0.0})})
     print("| task | drivers | within-participant SD [s] | SD of participant means [s] | paper's SD [s] "
-          "| trials faster than the paper's fastest | trials incomplete |")
-    print("|---|---|---|---|---|---|---|")
+          "| trials faster than the paper's fastest | trials slower than the paper's slowest | trials incomplete |")
+    print("|---|---|---|---|---|---|---|---|")
     with ProcessPoolExecutor(cfg.workers) as pool:
         rows = {name: trial_spread(s, cfg, pool) for name, s in (("shipped", spec), ("no unaware noise", quiet))}
     for task in cfg.tasks:
         for name, spread in rows.items():
             r = spread[task]
             print(f"| {task} | {name} | {r['within_sd']:.2f} | {r['means_sd']:.2f} | {r['paper_sd']:.2f} | "
-                  f"{r['faster_than_paper']:.0%} | {r['incomplete']} |")
+                  f"{r['faster_than_paper']:.0%} | {r['slower_than_paper']:.0%} | {r['incomplete']} |")
 
 
 if __name__ == "__main__":

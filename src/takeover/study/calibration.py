@@ -220,8 +220,9 @@ def trial_spread(spec: PopulationSpec, cfg: CalibrationConfig, pool: ProcessPool
     within-participant SD its drivers can have had.
 
     Returns, per task: ``within_sd`` (root mean of the participants' variances over the seeds),
-    ``means_sd`` (SD of the participants' means), ``paper_sd``, ``faster_than_paper`` (share of
-    trials completing sooner than the paper's fastest participant), ``incomplete`` (trials).
+    ``means_sd`` (SD of the participants' means), ``paper_sd``, ``faster_than_paper`` and
+    ``slower_than_paper`` (shares of the trials completing sooner than the paper's fastest
+    participant, later than its slowest), ``incomplete`` (trials).
     """
     paper = read_baseline_csv() if paper is None else paper
     tts = {task: np.full((cfg.n, cfg.repeats), np.nan) for task in cfg.tasks}  # participant x trial seed
@@ -239,6 +240,7 @@ def trial_spread(spec: PopulationSpec, cfg: CalibrationConfig, pool: ProcessPool
                      "means_sd": float(np.std(means, ddof=1)) if len(means) > 1 else math.nan,
                      "paper_sd": float(np.std(p, ddof=1)),
                      "faster_than_paper": float(np.mean(tt[done] < p.min())) if done.any() else math.nan,
+                     "slower_than_paper": float(np.mean(tt[done] > p.max())) if done.any() else math.nan,
                      "incomplete": int((~done).sum())}
     return out
 

@@ -90,10 +90,11 @@ def _spread_table(spread: dict, n_seeds: int) -> list[str]:
         "means plus the within-participant variance, so the paper's across-participant SD bounds the",
         "within-participant SD its drivers can have had.", "",
         "| task | within-participant SD [s] | SD of participant means [s] | paper's SD [s] | within <= paper | "
-        "trials faster than the paper's fastest | trials incomplete |",
-        "|---|---|---|---|---|---|---|",
+        "trials faster than the paper's fastest | trials slower than the paper's slowest | trials incomplete |",
+        "|---|---|---|---|---|---|---|---|",
         *[f"| {t} | {_f(r['within_sd'])} | {_f(r['means_sd'])} | {_f(r['paper_sd'])} | {_yn(ok[t])} | "
-          f"{r['faster_than_paper']:.0%} | {r['incomplete']} |" for t, r in spread.items()],
+          f"{r['faster_than_paper']:.0%} | {_pct(r.get('slower_than_paper'))} | {r['incomplete']} |"
+          for t, r in spread.items()],
         "",
     ]
 
@@ -140,6 +141,10 @@ def _vehicle_table(trials: list[dict], paper) -> list[str]:
 
 def _f(v, nd: int = 2) -> str:
     return "n/a" if v is None or (isinstance(v, float) and math.isnan(v)) else f"{v:.{nd}f}"
+
+
+def _pct(v) -> str:
+    return "n/a" if v is None or (isinstance(v, float) and math.isnan(v)) else f"{v:.0%}"
 
 
 def _yn(ok: bool) -> str:
