@@ -116,8 +116,8 @@ def main() -> None:
     auto = simulate(sc, "automation", seed=0, duration_s=sc.tor_time_s + 12.0)
     t = auto["t_s"] - sc.tor_time_s
     ta = auto["torque_automation_Nm"]
-    tt = a_tt = paper[paper.task == "A"].takeover_time_s.mean()
-    window = (t >= 0) & (t <= tt)
+    a_tt = paper[paper.task == "A"].takeover_time_s.mean()
+    window = (t >= 0) & (t <= a_tt)
     need = a["torque_mean_Nm"].mean() - a["torque_mean_Nm"].std(ddof=1) / 2
     print(f"\n4. Task A: mean T_H if the driver supplied the automation's torque exactly from hands-on on, over a "
           f"{a_tt:.2f} s window (paper: {a['torque_mean_Nm'].mean():.2f} +- {a['torque_mean_Nm'].std(ddof=1):.2f} "

@@ -6,11 +6,11 @@ import json
 import math
 from pathlib import Path
 
+import numpy as np
+
 from takeover.driver.spec import PopulationSpec
 from takeover.io.files import atomic_write_json, atomic_write_text
 from takeover.metrics.trial import TORQUE_ONSET_NM
-import numpy as np
-
 from takeover.road.library import load_scenario
 from takeover.study.calibration import (METRICS, ONSET_LIMIT_S, ONSET_SCALE_S, CalibrationConfig, CalibrationResult,
                                         read_baseline_csv)
@@ -108,8 +108,9 @@ _LINES = (("A", "sw_angle_mean_deg", "yaw_rate_mean_deg_s", "deg/s"),
 def _vehicle_table(trials: list[dict], paper) -> list[str]:
     """The paper's and the shipped population's pairs of window means against the vehicle's identities."""
     sc = load_scenario("A")
-    g = window_gains(VehicleParams(), sc.speed_m_s)
-    slope = {"yaw_rate_mean_deg_s": g.yaw_per_angle_1_s, "torque_mean_Nm": np.radians(g.torque_per_angle_Nm / g.yaw_per_angle_1_s)}
+    g = window_gains(VehicleParams(), sc.speed_m_s)  # the calibration's car (a default study's)
+    slope = {"yaw_rate_mean_deg_s": g.yaw_per_angle_1_s,  # deg/s per deg
+             "torque_mean_Nm": g.torque_per_angle_Nm / g.yaw_per_angle_1_s * math.pi / 180}  # N m per deg/s
     rows = []
     for task, x, y, unit in _LINES:
         sim = [t for t in trials if t["task"] == task]
