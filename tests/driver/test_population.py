@@ -4,11 +4,16 @@ from __future__ import annotations
 
 import json
 
+import numpy as np
 import pytest
 
-from takeover.driver.human import HumanDriver
+from takeover.driver.human import HumanDriver, felt_centring_stiffness
 from takeover.driver.population import Population
 from takeover.errors import ConfigError, InputFileError
+from takeover.road.library import load_scenario
+from takeover.study.config import StudyConfig
+from takeover.study.trials import TrialSpec, run_trial
+from takeover.vehicle.params import VehicleParams
 
 
 def test_same_seed_same_population():
@@ -68,14 +73,6 @@ def test_bad_size():
 
 def test_the_driver_learns_the_car_of_the_study():
     """A study on another car: its drivers' practice drive was in that car, so their felt stiffness is its."""
-    import numpy as np
-
-    from takeover.driver.human import felt_centring_stiffness
-    from takeover.road.library import load_scenario
-    from takeover.study.config import StudyConfig
-    from takeover.study.trials import TrialSpec, run_trial
-    from takeover.vehicle.params import VehicleParams
-
     soft = VehicleParams(assist_gain=1.5)
     sc = load_scenario("A")
     drv = Population(2).make_driver(1, vehicle=soft)

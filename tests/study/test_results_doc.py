@@ -7,9 +7,9 @@ import pytest
 from takeover.app.results_doc import results_markdown, write_results_doc
 from takeover.cli import main
 from takeover.errors import InputFileError
-from takeover.study.paper import TABLE_METRICS
-from takeover.study.paper import METRIC_LABELS as LABELS
 from takeover.study.claims import CLAIMS
+from takeover.study.paper import METRIC_LABELS as LABELS
+from takeover.study.paper import TABLE_METRICS
 
 
 @pytest.fixture(scope="module")

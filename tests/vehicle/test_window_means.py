@@ -37,7 +37,9 @@ def test_gain_by_hand_at_10_m_s():
 def test_torque_gain_is_the_steady_torque_per_angle(assist):
     p = VehicleParams(assist_gain=assist)
     ss = steady_state(p, 10.0, 1.0 / 190.0)
-    assert window_gains(p, 10.0).torque_per_angle_Nm == pytest.approx(ss.torque_Nm / ss.sw_angle_rad, rel=1e-12)
+    g = window_gains(p, 10.0)
+    assert g.torque_per_angle_Nm == pytest.approx(ss.torque_Nm / ss.sw_angle_rad, rel=1e-12)
+    assert g.torque_per_yaw_rate_Nms == pytest.approx(ss.torque_Nm / ss.yaw_rate_rad_s, rel=1e-12)
 
 
 @settings(max_examples=25, deadline=None)

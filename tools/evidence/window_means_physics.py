@@ -60,7 +60,7 @@ def main() -> None:
     sc = load_scenario("A")
     g = window_gains(p, sc.speed_m_s)
     g0 = g.yaw_per_angle_1_s
-    k_yaw = g.torque_per_angle_Nm / g0 * np.pi / 180  # N m per deg/s
+    k_yaw = g.torque_per_yaw_rate_Nms * np.pi / 180  # N m per deg/s
     paper = read_baseline_csv()
     cfg = CalibrationConfig()
     with ProcessPoolExecutor(cfg.workers) as pool:

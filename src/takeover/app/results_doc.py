@@ -19,7 +19,6 @@ from takeover.study.paper import METRIC_LABELS, TABLE_METRICS, baseline_particip
 __all__ = ["results_markdown", "write_results_doc"]
 
 
-
 def _read(path: Path) -> pd.DataFrame:
     try:
         return pd.read_csv(path)

@@ -93,7 +93,7 @@ def _spread_table(spread: dict, n_seeds: int) -> list[str]:
         "trials faster than the paper's fastest | trials slower than the paper's slowest | trials incomplete |",
         "|---|---|---|---|---|---|---|---|",
         *[f"| {t} | {_f(r['within_sd'])} | {_f(r['means_sd'])} | {_f(r['paper_sd'])} | {_yn(ok[t])} | "
-          f"{r['faster_than_paper']:.0%} | {_pct(r.get('slower_than_paper'))} | {r['incomplete']} |"
+          f"{_pct(r['faster_than_paper'])} | {_pct(r.get('slower_than_paper'))} | {r['incomplete']} |"
           for t, r in spread.items()],
         "",
     ]
@@ -110,7 +110,7 @@ def _vehicle_table(trials: list[dict], paper) -> list[str]:
     sc = load_scenario("A")
     g = window_gains(VehicleParams(), sc.speed_m_s)  # the calibration's car (a default study's)
     slope = {"yaw_rate_mean_deg_s": g.yaw_per_angle_1_s,  # deg/s per deg
-             "torque_mean_Nm": g.torque_per_angle_Nm / g.yaw_per_angle_1_s * math.pi / 180}  # N m per deg/s
+             "torque_mean_Nm": g.torque_per_yaw_rate_Nms * math.pi / 180}  # N m per deg/s
     rows = []
     for task, x, y, unit in _LINES:
         sim = [t for t in trials if t["task"] == task]
@@ -140,12 +140,16 @@ def _vehicle_table(trials: list[dict], paper) -> list[str]:
     ]
 
 
+def _missing(v) -> bool:
+    return v is None or (isinstance(v, float) and math.isnan(v))
+
+
 def _f(v, nd: int = 2) -> str:
-    return "n/a" if v is None or (isinstance(v, float) and math.isnan(v)) else f"{v:.{nd}f}"
+    return "n/a" if _missing(v) else f"{v:.{nd}f}"
 
 
 def _pct(v) -> str:
-    return "n/a" if v is None or (isinstance(v, float) and math.isnan(v)) else f"{v:.0%}"
+    return "n/a" if _missing(v) else f"{v:.0%}"
 
 
 def _yn(ok: bool) -> str:

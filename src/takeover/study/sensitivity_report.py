@@ -9,8 +9,8 @@ import numpy as np
 import pandas as pd
 
 from takeover.study.claims import CLAIMS, claim_holds
-from takeover.study.paper import METRIC_LABELS
 from takeover.study.config import PAPER_TASKS
+from takeover.study.paper import METRIC_LABELS
 from takeover.study.sensitivity import HEADLINE_METRICS
 from takeover.study.stats import ALPHA
 

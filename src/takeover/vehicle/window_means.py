@@ -35,19 +35,25 @@ class WindowGains(NamedTuple):
     end_vy_s_m: float           # yaw rate: weight of the change of vy over the window [s/m], divided by T
     end_r_s: float              # yaw rate: weight of the change of r over the window [s], divided by T
 
+    @property
+    def torque_per_yaw_rate_Nms(self) -> float:
+        """k_T / G0: steady column torque per yaw rate [N m s/rad]."""
+        return self.torque_per_angle_Nm / self.yaw_per_angle_1_s
+
 
 def _rows(p: VehicleParams, vx: float):
+    """Eq. 2's coefficients, the inverse of its lateral rows and their steering column, and the gains."""
     c = coefficients(p, vx)
     a_inv = np.linalg.inv(np.array([[c.a1, c.a2], [c.a4, c.a5]]))
-    return c, a_inv, np.array([c.a3, c.a6])
+    b = np.array([c.a3, c.a6])
+    g0 = -(a_inv @ b)[1]
+    k_t = (np.array([c.a7, c.a8]) @ (a_inv @ b) - c.a9) / c.inv_isw
+    return c, a_inv, WindowGains(float(g0), float(k_t), float(a_inv[1, 0]), float(a_inv[1, 1]))
 
 
 def window_gains(p: VehicleParams, vx: float) -> WindowGains:
     """The identities' coefficients for vehicle ``p`` at ``vx`` [m/s]."""
-    c, a_inv, b = _rows(p, vx)
-    g0 = -(a_inv @ b)[1]
-    k_t = (np.array([c.a7, c.a8]) @ (a_inv @ b) - c.a9) / c.inv_isw
-    return WindowGains(float(g0), float(k_t), float(a_inv[1, 0]), float(a_inv[1, 1]))
+    return _rows(p, vx)[2]
 
 
 def _check(duration_s: float) -> None:
@@ -68,10 +74,10 @@ def window_mean_torque(mean_angle_rad: float, delta_vy_m_s: float, delta_r_rad_s
     """Mean total column torque [N m] over a window of the rigid column (eq. 2), from the mean angle and the
     changes of the end states (lateral velocity, yaw rate, angle, angle rate)."""
     _check(duration_s)
-    c, a_inv, _ = _rows(p, vx)
+    c, a_inv, g = _rows(p, vx)
     ends = (delta_rate_rad_s - c.a10 * delta_angle_rad
             - np.array([c.a7, c.a8]) @ (a_inv @ np.array([delta_vy_m_s, delta_r_rad_s]))) / c.inv_isw
-    return window_gains(p, vx).torque_per_angle_Nm * mean_angle_rad + float(ends) / duration_s
+    return g.torque_per_angle_Nm * mean_angle_rad + float(ends) / duration_s
 
 
 def scatter_about_line(x: np.ndarray, y: np.ndarray, slope: float) -> tuple[float, float, float, float]:
