@@ -2,7 +2,7 @@
 
 The shipped drivers recover in three stages (Erlang-3, awareness CV 0.27) and their noise
 delays completion at random. Every variant here has a nearly fixed recovery instead: ten
-stages and the awareness time's SD 0.3 s whatever its mean. Three families, every other
+stages and the awareness time's SD 0.3 s whatever its mean. Four families, every other
 prior as shipped:
 
 * *quiet*: the unaware-phase noise lowered (signal-dependent 0.2, remnant 0.1 +- 0.03 N m)
