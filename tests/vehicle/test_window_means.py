@@ -2,7 +2,7 @@
 
 import numpy as np
 import pytest
-from hypothesis import given, settings
+from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 from scipy.integrate import solve_ivp
 
@@ -10,10 +10,10 @@ from takeover.driver.human import HumanDriver
 from takeover.driver.population import Population
 from takeover.road.library import load_scenario
 from takeover.sim.simulator import simulate
+from takeover.study.paper import baseline_participants
 from takeover.vehicle.model import coefficients
 from takeover.vehicle.params import VehicleParams
 from takeover.vehicle.steady_state import steady_state, understeer_gradient
-from takeover.study.paper import baseline_participants
 from takeover.vehicle.window_means import scatter_about_line, window_gains, window_mean_torque, window_mean_yaw_rate
 
 P = VehicleParams()
@@ -92,11 +92,9 @@ def test_torque_identity_holds_for_any_torque(amps, freqs, vx, duration):
        slope=st.floats(-1.0, 1.0), seed=st.integers(0, 2**16))
 def test_least_scatter_is_the_least_over_positive_slopes(x, noise, slope, seed):
     x = np.asarray(x)
-    if np.std(x) < 1e-6:
-        return
+    assume(np.std(x) >= 1e-6)
     y = slope * x + noise * np.random.default_rng(seed).normal(size=len(x))
-    if np.std(y) < 1e-6:
-        return
+    assume(np.std(y) >= 1e-6)
     r, m, s, best = scatter_about_line(x, y, 0.3)
     assert -1 - 1e-12 <= r <= 1 + 1e-12
     assert m == pytest.approx(np.mean(y - 0.3 * x)) and s == pytest.approx(np.std(y - 0.3 * x, ddof=1))

@@ -9,45 +9,28 @@ Baseline only, as the calibration.
 
 ``python tools/evidence/sharp_recovery_fit.py`` (about 12 minutes on 2 cores): the whole search.
 ``python tools/evidence/sharp_recovery_fit.py --regular`` (about 9 minutes): the Nelder-Mead stage
-alone (150 evaluations), started from the regular, under-supplied drivers of
-``sharp_recovery.py`` (awareness 3.5 s, CV 0.086; feel and aim errors -0.3; over-correction 0.3;
-quieter noise) instead of the Latin-hypercube sample's best.
+alone (150 evaluations, `takeover.study.calibration.polish`), started from the regular,
+under-supplied drivers of ``sharp_recovery.py`` (awareness 3.5 s, SD 0.3 s; feel and aim errors
+-0.3; over-correction 0.3; quieter noise) instead of the Latin-hypercube sample's best.
 """
 
 import sys
 from concurrent.futures import ProcessPoolExecutor
 
 import numpy as np
-from scipy.optimize import minimize
 
 from takeover.driver.spec import PopulationSpec
-from takeover.study.calibration import (CalibrationConfig, _by_seed, objective_value, read_baseline_csv,
+from takeover.study.calibration import (CalibrationConfig, _by_seed, objective_value, polish, read_baseline_csv,
                                         run_trials, search, trial_spread)
+from takeover.study.calibration_report import load_shipped
 from takeover.study.calibration_space import HYPERS, Hyper, apply_hyper, bounds
 
 HYPERS_SHARP = HYPERS + (Hyper("adaptation_tau_cv", "awareness_tau_s", "cv", 0.05, 0.6,
                                "individual differences (Körber et al. 2015)"),)
-#: the regular, under-supplied drivers (the shipped fit where not named)
-REGULAR = {"hands_on_mean_s": 2.54, "hands_on_sd_s": 0.306, "adaptation_tau_mean_s": 3.5, "overcorrection_mean": 0.3,
-           "overcorrection_cv": 0.17, "feel_error_mean": -0.3, "steer_scale_error_mean": -0.3,
-           "steer_scale_error_sd": 0.034, "delay_unaware_mean_s": 0.383, "signal_noise_unaware_mean": 0.2,
-           "remnant_unaware_mean_Nm": 0.1, "far_time_s": 1.543, "gain_far": 5.519, "adaptation_tau_cv": 0.086}
-
-
-def nelder_mead(evaluate, x0, lo, hi, maxfev: int) -> np.ndarray:
-    """The calibration's Nelder-Mead stage (same simplex and tolerances) from ``x0``; the best point seen."""
-    seen = []
-
-    def f(x):
-        v = evaluate(x)
-        seen.append((v, np.clip(np.asarray(x, float), lo, hi)))
-        return v
-
-    step = 0.15 * (np.array(hi) - np.array(lo))
-    simplex = np.clip(np.vstack([x0] + [x0 + np.eye(len(lo))[i] * step[i] for i in range(len(lo))]), lo, hi)
-    minimize(f, x0, method="Nelder-Mead", bounds=list(zip(lo, hi)),
-             options={"maxfev": maxfev, "initial_simplex": simplex, "xatol": 1e-3, "fatol": 1e-3})
-    return min(seen, key=lambda s: s[0])[1]
+#: the regular, under-supplied drivers of ``sharp_recovery.py``; the shipped fit for the rest
+REGULAR = {**load_shipped()["calibration"]["hyper"], "adaptation_tau_mean_s": 3.5, "adaptation_tau_cv": 0.3 / 3.5,
+           "overcorrection_mean": 0.3, "overcorrection_cv": 0.05 / 0.3, "feel_error_mean": -0.3,
+           "steer_scale_error_mean": -0.3, "signal_noise_unaware_mean": 0.2, "remnant_unaware_mean_Nm": 0.1}
 
 
 def main() -> None:
@@ -67,7 +50,7 @@ def main() -> None:
             return f
 
         if "--regular" in sys.argv[1:]:
-            x = nelder_mead(evaluate, np.array([REGULAR[h.name] for h in HYPERS_SHARP]), lo, hi, 150)
+            x = polish(evaluate, [REGULAR[h.name] for h in HYPERS_SHARP], lo, hi, 150).x
         else:
             x = search(evaluate, lo, hi, cfg)
         spec = apply_hyper(base, x, HYPERS_SHARP)

@@ -38,7 +38,7 @@ from takeover.study.trials import TrialSpec, population_from_spec, run_trial, tr
 
 __all__ = [
     "CalibrationConfig", "CalibrationResult", "HYPER_PARAMETERS", "FORBIDDEN_STRATEGIES", "METRICS",
-    "apply_hyper", "read_baseline_csv", "study_config", "run_trials", "summarise", "objective_value", "search",
+    "apply_hyper", "read_baseline_csv", "study_config", "run_trials", "summarise", "objective_value", "polish", "search",
     "trial_spread", "calibrate",
 ]
 
@@ -245,19 +245,26 @@ def trial_spread(spec: PopulationSpec, cfg: CalibrationConfig, pool: ProcessPool
     return out
 
 
+def polish(evaluate, x0, lo, hi, max_evals: int):
+    """The search's second stage: bounded Nelder-Mead from ``x0``, its first simplex 15 % of the box
+    along each axis (``max_evals`` evaluations at most). Returns scipy's result (``x``, ``fun``)."""
+    x0 = np.asarray(x0, float)
+    step = 0.15 * (np.array(hi) - np.array(lo))
+    simplex = np.clip(np.vstack([x0] + [x0 + np.eye(len(lo))[i] * step[i] for i in range(len(lo))]), lo, hi)
+    return minimize(evaluate, x0, method="Nelder-Mead", bounds=list(zip(lo, hi)),
+                    options={"maxfev": max_evals, "initial_simplex": simplex, "xatol": 1e-3, "fatol": 1e-3})
+
+
 def search(evaluate, lo, hi, cfg: CalibrationConfig) -> np.ndarray:
     """The calibration's search: ``cfg.samples`` Latin-hypercube points (seed ``cfg.sample_seed``) of
-    the box [lo, hi], then bounded Nelder-Mead from the best (``cfg.max_evals`` evaluations at most);
-    the best point either stage found, inside the box."""
+    the box [lo, hi], then bounded Nelder-Mead from the best (``cfg.max_evals`` evaluations at most,
+    :func:`polish`); the best point either stage found, inside the box."""
     sample = qmc.scale(qmc.LatinHypercube(d=len(lo), seed=cfg.sample_seed).random(cfg.samples), lo, hi)
     fs = [evaluate(x) for x in sample]
     x0 = sample[int(np.argmin(fs))]
     x_best = x0
     if cfg.max_evals:
-        step = 0.15 * (np.array(hi) - np.array(lo))
-        simplex = np.clip(np.vstack([x0] + [x0 + np.eye(len(lo))[i] * step[i] for i in range(len(lo))]), lo, hi)
-        res = minimize(evaluate, x0, method="Nelder-Mead", bounds=list(zip(lo, hi)),
-                       options={"maxfev": cfg.max_evals, "initial_simplex": simplex, "xatol": 1e-3, "fatol": 1e-3})
+        res = polish(evaluate, x0, lo, hi, cfg.max_evals)
         if res.fun <= min(fs):  # a tie keeps the polished point
             x_best = res.x
     return np.clip(x_best, lo, hi)
