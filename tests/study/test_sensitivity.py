@@ -30,11 +30,25 @@ def test_every_default_case_builds_a_valid_study_and_spec():
             assert getattr(spec, field).mean == upd["mean"]
             prior = next(p for p in sens.DRIVER_PRIORS if p.field == field)
             assert prior.low <= upd["mean"] <= prior.high
+        elif c.kind == "driver form":
+            form = next(f for f in sens.DRIVER_FORMS if (f.factor, f.level) == (c.factor, c.level))
+            assert c.spec_update == form.spec_update and spec != base
         else:
             assert spec == base
         if c.kind == "controller":
             assert study.sim.controller != sens._study(cases[0], 26).sim.controller
     assert len(keys) == len(cases)  # every case simulates something different
+
+
+def test_the_regular_driver_form_is_the_documented_update_and_nothing_else():
+    base = default_spec()
+    spec = sens.updated_spec(base, sens.REGULAR_RECOVERY)
+    assert spec.awareness_stages == 10 and spec.awareness_tau_s.mean == 3.5 and spec.awareness_tau_s.sd == 0.3
+    assert spec.feel_error.mean == -0.3 and spec.overcorrection.sd == 0.05
+    assert spec.feel_error.sd == base.feel_error.sd  # a nested update keeps the fields it does not name
+    changed = {k for k, v in spec.model_dump().items() if v != base.model_dump()[k]}
+    assert changed == set(sens.REGULAR_RECOVERY)
+    assert sens.updated_spec(base, {}) is base
 
 
 def test_controller_switches_reach_the_controller():
@@ -99,6 +113,10 @@ def test_spread_pools_the_seeds_and_ranges_include_the_nominal_case(tmp_path):
     assert "| nominal |" in md and "population seeds (3)" in md and md.count("\n| A |") == len(CLAIMS)
     png = plot_tornado(df, tmp_path / "tornado")
     assert png.exists() and png.stat().st_size > 5000
+    form = sens.Case("completion (H12)", "regular recovery", "driver form")
+    sp2 = spread_table(pd.concat([df, sens.differences(form, _metrics({"takeover_time_s": 3.0}, seed=9))]))
+    r = sp2.set_index(["task", "metric", "factor"]).loc[("A", "takeover_time_s", "completion (H12)")]
+    assert r["kind"] == "driver form" and r["levels"] == 1 and r["high"] == pytest.approx(3.0 + 0.005)
 
 
 def test_run_cases_reuses_finished_cases(monkeypatch):

@@ -32,6 +32,7 @@ from takeover.driver.population import default_spec
 from takeover.driver.spec import PopulationSpec
 from takeover.study.calibration import (CalibrationConfig, objective_value, read_baseline_csv, run_trials,
                                         summarise, trial_spread)
+from takeover.study.sensitivity import REGULAR_RECOVERY, updated_spec
 
 HANDS_ON_MEAN_S = (2.54, 2.8)
 AWARENESS_MEAN_S = (2.5, 3.5, 4.5, 5.5)
@@ -55,8 +56,9 @@ def quiet(base: PopulationSpec, hands_on_s: float, tau_s: float, aim: float) -> 
 
 
 def under_supplied(base: PopulationSpec, tau_s: float) -> PopulationSpec:
-    s = _set(quiet(base, base.hands_on_s.mean, tau_s, -0.3), "feel_error", mean=-0.3)
-    return _set(s, "overcorrection", mean=0.3, sd=0.05)
+    """As quiet (aim error -0.3), the feel error at -0.3 and a sluggish correction: the sensitivity's
+    regular driver form, ``takeover.study.sensitivity.REGULAR_RECOVERY``, at awareness ``tau_s``."""
+    return updated_spec(base, {**REGULAR_RECOVERY, "awareness_tau_s": {"mean": tau_s, "sd": 0.3}})
 
 
 def row(name: str, spec: PopulationSpec, cfg: CalibrationConfig, paper, pool) -> str:

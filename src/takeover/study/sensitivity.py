@@ -8,7 +8,9 @@ is re-run for a set of :class:`Case`:
   compliance, their own lambda and tau_H), each at the ends of its cited range, the rest as
   calibrated;
 * **controller deviations** (``docs/deviations.md``) switched: the stiffness probe, the
-  physical-state rule, the fallback threshold of the driver's share, the phase hysteresis.
+  physical-state rule, the fallback threshold of the driver's share, the phase hysteresis;
+* **the driver model's form** where no form fits all of the baseline data: drivers whose
+  completion is regular instead of noise-driven (:data:`DRIVER_FORMS`, deviation H12).
 
 Each case gives, per task and metric, the paired difference proposed - baseline (mean, SD,
 paired t-test). Nothing here is fitted.
@@ -30,13 +32,13 @@ from takeover.study.config import PAPER_STRATEGIES, PAPER_TASKS, StudyConfig
 from takeover.study.stats import STAT_METRICS, paired_stats
 from takeover.study.trials import TrialSpec, population_from_spec, run_trial, trial_seed
 
-__all__ = ["Case", "DriverPrior", "DRIVER_PRIORS", "HEADLINE_METRICS", "default_cases", "case_key",
-           "run_case", "run_cases", "differences"]
+__all__ = ["Case", "DriverPrior", "DRIVER_PRIORS", "DriverForm", "DRIVER_FORMS", "REGULAR_RECOVERY",
+           "HEADLINE_METRICS", "default_cases", "updated_spec", "case_key", "run_case", "run_cases", "differences"]
 
 #: The paper's headline comparisons (Figs. 5-6), in table order.
 HEADLINE_METRICS = ("takeover_time_s", "torque_sd_Nm", "sw_angle_sd_deg", "yaw_rate_sd_deg_s")
 
-Kind = Literal["nominal", "population seed", "driver prior", "controller"]
+Kind = Literal["nominal", "population seed", "driver prior", "controller", "driver form"]
 
 
 @dataclass(frozen=True)
@@ -48,7 +50,8 @@ class Case:
     factor, level : what is varied and its value, for tables and figures.
     kind : the group of the factor.
     population_seed : seed of the 26 participants.
-    spec_update : ``{distribution: {"mean": value}}`` applied to the calibrated spec.
+    spec_update : ``{distribution: {"mean": value}}`` (or any field of the spec) merged into the
+        calibrated spec.
     controller_update : nested settings merged into ``sim.controller`` of a default study.
     """
 
@@ -83,8 +86,45 @@ DRIVER_PRIORS: tuple[DriverPrior, ...] = (
 )
 
 
+@dataclass(frozen=True)
+class DriverForm:
+    """Another form of the driver model, as an update of the calibrated spec (never fitted here)."""
+
+    factor: str
+    level: str
+    spec_update: dict
+    what: str
+    source: str
+
+
+#: H12's family 2 ("quiet, under-supplied") at an awareness time of 3.5 s: a nearly fixed
+#: recovery (ten stages, SD 0.3 s), quiet unaware-phase noise, the aim and the wheel's feel
+#: short right after hands-on, a sluggish correction. It meets Task A's regularity (takeover
+#: time 7.14 +- 0.55 s, within-participant SD 0.25 s) and misses Task B (9.09 +- 1.61 s):
+#: baseline objective 83.1 against the calibrated 34.2 (``tools/evidence/sharp_recovery.py``).
+REGULAR_RECOVERY: dict = {
+    "awareness_stages": 10,
+    "awareness_tau_s": {"mean": 3.5, "sd": 0.3},
+    "signal_noise_unaware": {"mean": 0.2},
+    "remnant_unaware_Nm": {"mean": 0.1, "sd": 0.03},
+    "steer_scale_error": {"mean": -0.3},
+    "feel_error": {"mean": -0.3},
+    "overcorrection": {"mean": 0.3, "sd": 0.05},
+}
+
+DRIVER_FORMS: tuple[DriverForm, ...] = (
+    DriverForm("completion (H12)", "regular recovery", REGULAR_RECOVERY,
+               "drivers whose completion is regular, not noise-driven (deviation H12, family 2 at awareness "
+               "3.5 s); they fit the baseline worse than the calibrated drivers (Task B late and "
+               "unsteady) but meet Task A's regularity, which the calibrated drivers miss",
+               "Zeeb et al. 2015 (a serial chain of stages; more, shorter stages: nearly a fixed delay); "
+               "Russell et al. 2016 (aim and feel short after a handover)"),
+)
+
+
 def default_cases(seeds: tuple[int, ...] = (1, 2, 3, 4, 5, 6, 7)) -> list[Case]:
-    """The nominal case, other population seeds, each driver prior at both ends, each controller deviation switched."""
+    """The nominal case, other population seeds, each driver prior at both ends, each controller deviation
+    switched, each other driver form."""
     cases = [Case("nominal", "calibrated", "nominal")]
     cases += [Case("population seed", str(s), "population seed", population_seed=s) for s in seeds]
     for p in DRIVER_PRIORS:
@@ -99,6 +139,7 @@ def default_cases(seeds: tuple[int, ...] = (1, 2, 3, 4, 5, 6, 7)) -> list[Case]:
              controller_update={"authority": {"min_torque_ref_Nm": 0.5}}),
         Case("phase hysteresis (C5)", "none", "controller", controller_update={"haptics": {"hysteresis": 0.0}}),
     ]
+    cases += [Case(f.factor, f.level, "driver form", spec_update=f.spec_update) for f in DRIVER_FORMS]
     return cases
 
 
@@ -109,10 +150,13 @@ def _merge(base: dict, update: dict) -> dict:
     return out
 
 
+def updated_spec(base: PopulationSpec, update: dict) -> PopulationSpec:
+    """``base`` with ``update`` merged into it (nested dicts merge, other values replace), validated."""
+    return PopulationSpec.model_validate(_merge(base.model_dump(), update)) if update else base
+
+
 def _spec(case: Case, base: PopulationSpec) -> PopulationSpec:
-    if not case.spec_update:
-        return base
-    return PopulationSpec.model_validate(_merge(base.model_dump(), case.spec_update))
+    return updated_spec(base, case.spec_update)
 
 
 def _study(case: Case, n: int) -> StudyConfig:

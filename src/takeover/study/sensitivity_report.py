@@ -11,10 +11,14 @@ import pandas as pd
 from takeover.study.claims import CLAIMS, claim_holds
 from takeover.study.config import PAPER_TASKS
 from takeover.study.paper import METRIC_LABELS
-from takeover.study.sensitivity import HEADLINE_METRICS
+from takeover.study.sensitivity import DRIVER_FORMS, HEADLINE_METRICS
 from takeover.study.stats import ALPHA
 
 __all__ = ["spread_table", "claims_table", "sensitivity_markdown", "plot_tornado"]
+
+
+#: Bar colours of the tornado by the kind of factor (the rest blue).
+KIND_COLORS = {"population seed": "tab:gray", "driver form": "tab:orange"}
 
 
 def _f(v, nd: int = 2) -> str:
@@ -22,7 +26,8 @@ def _f(v, nd: int = 2) -> str:
 
 
 def spread_table(df: pd.DataFrame) -> pd.DataFrame:
-    """Per task, headline metric and factor: the nominal difference and the range over the factor's levels.
+    """Per task, headline metric and factor: its kind, the nominal difference and the range over the
+    factor's levels.
 
     ``population seed`` pools the nominal case with every other seed (mean, SD, min, max over seeds).
     """
@@ -32,13 +37,16 @@ def spread_table(df: pd.DataFrame) -> pd.DataFrame:
             d = df[(df["task"] == task) & (df["metric"] == m)]
             nominal = float(d.loc[d["kind"] == "nominal", "diff_mean"].iloc[0])
             seeds = d[d["kind"].isin(["nominal", "population seed"])]["diff_mean"].to_numpy(float)
-            rows.append({"task": task, "metric": m, "factor": "population seed", "nominal": nominal,
-                         "mean": float(np.mean(seeds)), "sd": float(np.std(seeds, ddof=1)) if len(seeds) > 1 else math.nan,
+            rows.append({"task": task, "metric": m, "factor": "population seed", "kind": "population seed",
+                         "nominal": nominal, "mean": float(np.mean(seeds)),
+                         "sd": float(np.std(seeds, ddof=1)) if len(seeds) > 1 else math.nan,
                          "low": float(np.min(seeds)), "high": float(np.max(seeds)), "levels": len(seeds)})
             for factor in dict.fromkeys(d.loc[~d["kind"].isin(["nominal", "population seed"]), "factor"]):
                 v = np.append(d.loc[d["factor"] == factor, "diff_mean"].to_numpy(float), nominal)
-                rows.append({"task": task, "metric": m, "factor": factor, "nominal": nominal, "mean": math.nan,
-                             "sd": math.nan, "low": float(np.min(v)), "high": float(np.max(v)), "levels": len(v) - 1})
+                kind = str(d.loc[d["factor"] == factor, "kind"].iloc[0])
+                rows.append({"task": task, "metric": m, "factor": factor, "kind": kind, "nominal": nominal,
+                             "mean": math.nan, "sd": math.nan, "low": float(np.min(v)), "high": float(np.max(v)),
+                             "levels": len(v) - 1})
     return pd.DataFrame(rows)
 
 
@@ -71,8 +79,10 @@ def sensitivity_markdown(df: pd.DataFrame, n: int) -> str:
     cases = df[["kind", "factor", "level"]].drop_duplicates()
     lines = [f"Each case re-runs the paper's experiment ({n} participants, tasks A and B, baseline and proposed,",
              "paired, the same trial seeds). Each cell is the mean paired difference proposed - baseline; `*`:",
-             f"paired t-test p < {ALPHA:g}. The first row is the calibrated population with the shipped controller.", "",
-             "| case | " + " | ".join(f"{t}: {short[m]}" for t, m in cols) + " |", "|---|" + "---|" * len(cols)]
+             f"paired t-test p < {ALPHA:g}. The first row is the calibrated population with the shipped controller."]
+    forms = {(c.factor, c.level) for c in cases.itertuples() if c.kind == "driver form"}
+    lines += [f"*{f.factor}: {f.level}*: {f.what}." for f in DRIVER_FORMS if (f.factor, f.level) in forms]
+    lines += ["", "| case | " + " | ".join(f"{t}: {short[m]}" for t, m in cols) + " |", "|---|" + "---|" * len(cols)]
     for c in cases.itertuples():
         d = df[(df["factor"] == c.factor) & (df["level"] == c.level)].set_index(["task", "metric"])
         name = "nominal" if c.kind == "nominal" else f"{c.factor}: {c.level}"
@@ -120,7 +130,7 @@ def plot_tornado(df: pd.DataFrame, stem: Path, formats=("png",)) -> Path:
             for yy, f in zip(y, factors):
                 if f in d.index:
                     lo, hi = float(d.at[f, "low"]), float(d.at[f, "high"])
-                    color = "tab:gray" if f == "population seed" else "tab:blue"
+                    color = KIND_COLORS.get(str(d.at[f, "kind"]), "tab:blue")
                     ax.barh(yy, hi - lo, left=lo, height=0.6, color=color, alpha=0.8)
                     ax.plot([lo, hi], [yy, yy], "|", color=color, ms=9)  # a factor with no effect still shows
             ax.axvline(nominal, color="black", lw=1.2)
@@ -134,5 +144,6 @@ def plot_tornado(df: pd.DataFrame, stem: Path, formats=("png",)) -> Path:
             ax.set_yticklabels(factors, fontsize=8)
             if i == len(tasks) - 1:
                 ax.set_xlabel("proposed - baseline", fontsize=8)
-    fig.suptitle("Predicted differences: nominal (black line), range over each factor's levels (bars)", fontsize=10)
+    fig.suptitle("Predicted differences: nominal (black line), range over each factor's levels (bars; grey: "
+                 "population seeds, orange: another driver model form)", fontsize=10)
     return save(fig, stem, formats)
