@@ -99,9 +99,8 @@ class DriverForm:
 
 #: H12's family 2 ("quiet, under-supplied") at an awareness time of 3.5 s: a nearly fixed
 #: recovery (ten stages, SD 0.3 s), quiet unaware-phase noise, the aim and the wheel's feel
-#: short right after hands-on, a sluggish correction. It meets Task A's regularity (takeover
-#: time 7.14 +- 0.55 s, within-participant SD 0.25 s) and misses Task B (9.09 +- 1.61 s):
-#: baseline objective 83.1 against the calibrated 34.2 (``tools/evidence/sharp_recovery.py``).
+#: short right after hands-on, a sluggish correction. Its fit to the baseline:
+#: ``tools/evidence/sharp_recovery.py`` and deviation H12.
 REGULAR_RECOVERY: dict = {
     "awareness_stages": 10,
     "awareness_tau_s": {"mean": 3.5, "sd": 0.3},
@@ -117,8 +116,8 @@ DRIVER_FORMS: tuple[DriverForm, ...] = (
                "drivers whose completion is regular, not noise-driven (deviation H12, family 2 at awareness "
                "3.5 s); they fit the baseline worse than the calibrated drivers (Task B late and "
                "unsteady) but meet Task A's regularity, which the calibrated drivers miss",
-               "Zeeb et al. 2015 (a serial chain of stages; more, shorter stages: nearly a fixed delay); "
-               "Russell et al. 2016 (aim and feel short after a handover)"),
+               "Zeeb et al. 2015: a serial chain of stages, and more, shorter stages are nearly a fixed delay; "
+               "Russell et al. 2016: aim and feel short after a handover"),
 )
 
 

@@ -11,7 +11,7 @@ import pandas as pd
 from takeover.study.claims import CLAIMS, claim_holds
 from takeover.study.config import PAPER_TASKS
 from takeover.study.paper import METRIC_LABELS
-from takeover.study.sensitivity import DRIVER_FORMS, HEADLINE_METRICS
+from takeover.study.sensitivity import DRIVER_FORMS, DRIVER_PRIORS, HEADLINE_METRICS
 from takeover.study.stats import ALPHA
 
 __all__ = ["spread_table", "claims_table", "sensitivity_markdown", "plot_tornado"]
@@ -80,8 +80,13 @@ def sensitivity_markdown(df: pd.DataFrame, n: int) -> str:
     lines = [f"Each case re-runs the paper's experiment ({n} participants, tasks A and B, baseline and proposed,",
              "paired, the same trial seeds). Each cell is the mean paired difference proposed - baseline; `*`:",
              f"paired t-test p < {ALPHA:g}. The first row is the calibrated population with the shipped controller."]
-    forms = {(c.factor, c.level) for c in cases.itertuples() if c.kind == "driver form"}
-    lines += [f"*{f.factor}: {f.level}*: {f.what}." for f in DRIVER_FORMS if (f.factor, f.level) in forms]
+    factors = set(cases["factor"])
+    priors = [p for p in DRIVER_PRIORS if p.name in factors]
+    forms = [f for f in DRIVER_FORMS if f.factor in factors]
+    if priors or forms:
+        lines += ["", "Where the driver cases come from:", ""]
+    lines += [f"* *{p.name}*, {p.low:g} and {p.high:g}: {p.source}." for p in priors]
+    lines += [f"* *{f.factor}: {f.level}*: {f.what}. {f.source}." for f in forms]
     lines += ["", "| case | " + " | ".join(f"{t}: {short[m]}" for t, m in cols) + " |", "|---|" + "---|" * len(cols)]
     for c in cases.itertuples():
         d = df[(df["factor"] == c.factor) & (df["level"] == c.level)].set_index(["task", "metric"])
