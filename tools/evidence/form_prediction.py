@@ -7,19 +7,21 @@ default study's trials): the takeover time; the first time alpha_ref reaches 1 (
 assessment's gate); the largest lateral error 3.5-6.5 s after the TOR; the mean share
 ``T_H / T_ref`` then, where ``|T_ref|`` is above the fallback's threshold; and the part of the
 completing 1.5 s hold in which the driver supplies more than T_ref (alpha clipped at 1: an
-over-push counts as in band).
+over-push counts as in band). Then the form's predicted differences (proposed - baseline) of
+the takeover time and the T_H SD on population seeds 1-7, as the sensitivity computes them.
 
-About 10 s. ``python tools/evidence/form_prediction.py``
+About 15 s. ``python tools/evidence/form_prediction.py``
 """
 
 import io
+from concurrent.futures import ProcessPoolExecutor
 
 import numpy as np
 import pandas as pd
 
 from takeover.driver.population import DEFAULT_SEED, default_spec
 from takeover.study.config import StudyConfig
-from takeover.study.sensitivity import REGULAR_RECOVERY, updated_spec
+from takeover.study.sensitivity import REGULAR_RECOVERY, Case, differences, run_case, updated_spec
 from takeover.study.trials import TrialSpec, population_from_spec, run_trial, trial_seed
 
 WINDOW_S = (3.5, 6.5)
@@ -58,6 +60,17 @@ def main() -> None:
                 print(f"| {name} | {task} | {strategy} | {r.tt.mean():.2f} +- {r.tt.std():.2f} "
                       f"| {r.alpha_ref_1.mean():.2f} | {r.max_ey.mean():.3f} | {r.share.mean():.2f} "
                       f"| {100 * r.over.mean():.0f} % |", flush=True)
+    print()
+    print("| population seed | A: tt [s] | A: SD T_H [N m] | B: tt [s] | B: SD T_H [N m] |")
+    print("|---|---|---|---|---|")
+    with ProcessPoolExecutor(2) as pool:
+        for seed in range(1, 8):
+            case = Case("completion (H12)", "regular recovery", "driver form", population_seed=seed,
+                        spec_update=REGULAR_RECOVERY)
+            d = differences(case, run_case(case, study.participants, None, pool)).set_index(["task", "metric"])
+            cells = [f"{d.at[(t, m), 'diff_mean']:+.2f}" for t in ("A", "B")
+                     for m in ("takeover_time_s", "torque_sd_Nm")]
+            print(f"| {seed} | " + " | ".join(cells) + " |", flush=True)
 
 
 if __name__ == "__main__":
