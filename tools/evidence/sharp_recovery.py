@@ -2,7 +2,7 @@
 
 The shipped drivers recover in three stages (Erlang-3, awareness CV 0.27) and their noise
 delays completion at random. Every variant here has a nearly fixed recovery instead: ten
-stages and the awareness time's SD 0.3 s whatever its mean. Four families, every other
+stages and the awareness time's SD 0.3 s whatever its mean. Five families, every other
 prior as shipped:
 
 * *quiet*: the unaware-phase noise lowered (signal-dependent 0.2, remnant 0.1 +- 0.03 N m)
@@ -11,6 +11,8 @@ prior as shipped:
 * *quiet, under-supplied*: as quiet, with the internal model's feel error at -0.3 too and a
   sluggish lane-position correction (over-correction 0.3, CV 0.17);
 * *noisy*: the shipped noise, with the sharp recovery;
+* *oscillating*: as quiet without the aim error, with an over-correction of 1.5, 3 or 6 (SD 0.2):
+  the lane-position loop oscillates until awareness has recovered (Russell et al. 2016);
 * *slow grip*: the grip and stiffness build-up's time constant at 1.5 or 2.5 s (SD 0.1 s;
   shipped 0.6 s), on the shipped drivers and on the quiet ones (awareness 2.5 s, no aim error).
 
@@ -37,6 +39,7 @@ from takeover.study.sensitivity import REGULAR_RECOVERY, updated_spec
 HANDS_ON_MEAN_S = (2.54, 2.8)
 AWARENESS_MEAN_S = (2.5, 3.5, 4.5, 5.5)
 AIM_ERROR = (-0.1, -0.2, -0.3)
+OVERCORRECTION = (1.5, 3.0, 6.0)
 
 
 def _set(spec: PopulationSpec, field: str, **kw) -> PopulationSpec:
@@ -53,6 +56,10 @@ def quiet(base: PopulationSpec, hands_on_s: float, tau_s: float, aim: float) -> 
     s = _set(s, "remnant_unaware_Nm", mean=0.1, sd=0.03)
     s = _set(s, "steer_scale_error", mean=aim)
     return _set(s, "hands_on_s", mean=hands_on_s)
+
+
+def oscillating(base: PopulationSpec, tau_s: float, overcorrection: float) -> PopulationSpec:
+    return _set(quiet(base, base.hands_on_s.mean, tau_s, 0.0), "overcorrection", mean=overcorrection, sd=0.2)
 
 
 def under_supplied(base: PopulationSpec, tau_s: float) -> PopulationSpec:
@@ -95,6 +102,9 @@ def main() -> None:
                   flush=True)
         for tau in (3.5, 5.0):
             print(row(f"noisy: awareness {tau} s", sharp(base, tau), cfg, paper, pool), flush=True)
+        for oc, tau in product(OVERCORRECTION, AWARENESS_MEAN_S[:3]):
+            print(row(f"oscillating: over-correction {oc}, awareness {tau} s", oscillating(base, tau, oc), cfg, paper,
+                      pool), flush=True)
         for grip in (1.5, 2.5):
             print(row(f"slow grip {grip} s", _set(base, "stiffness_tau_s", mean=grip, sd=0.1), cfg, paper, pool),
                   flush=True)
