@@ -2,7 +2,7 @@
 
 Where ``|T_ref|`` is below 0.25 N m the share ``T_H / T_ref`` is replaced by the angle band of
 deviation C2 (hands on, wheel within 2 deg of the steady angle for the path's curvature). In
-Task B that is the lane change's zero crossings of ``T_ref``. Two measurements, baseline only:
+Task B that is the lane change's zero crossings of ``T_ref``. Three measurements, baseline only:
 
 * **Why holds break.** Every exit of alpha from [0.9, 1] after at least 0.2 s inside it, before
   completion, classed by the stretch out of the band that follows: ``band`` (all of it with
