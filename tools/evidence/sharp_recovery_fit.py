@@ -12,6 +12,10 @@ Baseline only, as the calibration.
 alone (150 evaluations, `takeover.study.calibration.polish`), started from the regular,
 under-supplied drivers of ``sharp_recovery.py`` (awareness 3.5 s, SD 0.3 s; feel and aim errors
 -0.3; over-correction 0.3; quieter noise) instead of the Latin-hypercube sample's best.
+``--bound`` (with either): the objective also counts the bound the paper's across-participant SD
+puts on the trial-to-trial spread, ``4 max(0, ln(within / paper SD))^2`` per task (the weight of the
+takeover time's SD term), the within-participant SD over ``BOUND_REPEATS`` trial seeds of the
+shipped population seed (about twice as long).
 """
 
 import sys
@@ -25,6 +29,8 @@ from takeover.study.calibration import (CalibrationConfig, _by_seed, objective_v
 from takeover.study.calibration_report import load_shipped
 from takeover.study.calibration_space import HYPERS, Hyper, apply_hyper, bounds
 
+BOUND_REPEATS = 4
+BOUND_WEIGHT = 4.0
 HYPERS_SHARP = HYPERS + (Hyper("adaptation_tau_cv", "awareness_tau_s", "cv", 0.05, 0.6,
                                "individual differences (Körber et al. 2015)"),)
 #: the regular, under-supplied drivers of ``sharp_recovery.py``; the shipped fit for the rest
@@ -33,7 +39,14 @@ REGULAR = {**load_shipped()["calibration"]["hyper"], "adaptation_tau_mean_s": 3.
            "steer_scale_error_mean": -0.3, "signal_noise_unaware_mean": 0.2, "remnant_unaware_mean_Nm": 0.1}
 
 
+def bound_penalty(spec: PopulationSpec, cfg: CalibrationConfig, pool, paper) -> float:
+    """``BOUND_WEIGHT max(0, ln(within / paper SD))^2`` summed over the tasks."""
+    spread = trial_spread(spec, cfg.model_copy(update={"repeats": BOUND_REPEATS}), pool, paper)
+    return BOUND_WEIGHT * sum(max(0.0, float(np.log(r["within_sd"] / r["paper_sd"]))) ** 2 for r in spread.values())
+
+
 def main() -> None:
+    bound = "--bound" in sys.argv[1:]
     cfg = CalibrationConfig()
     paper = read_baseline_csv()
     base = PopulationSpec(awareness_stages=10)
@@ -45,6 +58,8 @@ def main() -> None:
             x = np.clip(np.asarray(x, float), lo, hi)
             per_seed = _by_seed(run_trials(apply_hyper(base, x, HYPERS_SHARP), cfg, pool, cfg.seeds), paper, cfg.tasks)
             f = float(np.mean([objective_value(s) for s in per_seed.values()]))
+            if bound:
+                f += bound_penalty(apply_hyper(base, x, HYPERS_SHARP), cfg, pool, paper)
             n += 1
             print(n, round(f, 3), np.round(x, 3).tolist(), flush=True)
             return f
