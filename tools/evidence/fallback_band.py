@@ -47,10 +47,10 @@ SHIPPED_STUDY_CONFIG = calibration.study_config
 def automation_alone(band_deg: float = 2.0) -> str:
     """The automation's own Task B lane change against the fallback's band."""
     st = SHIPPED_STUDY_CONFIG(CalibrationConfig())
-    d = simulate(load_scenario("B"), "automation", None, 0, st.sim).to_frame()
+    scenario = load_scenario("B")
+    d = simulate(scenario, "automation", None, 0, st.sim).to_frame()
     t = (d.t_s - d.t_s[d.tor_active].iloc[0]).to_numpy()
-    params, speed = st.sim.vehicle, load_scenario("B").speed_m_s
-    rad_per_curvature = steady_state(params, speed, 1e-3).sw_angle_rad / 1e-3
+    rad_per_curvature = steady_state(st.sim.vehicle, scenario.speed_m_s, 1e-3).sw_angle_rad / 1e-3
     err = np.degrees(d.sw_angle_rad.to_numpy() - rad_per_curvature * d.curvature_1_m.to_numpy())
     small = np.abs(d.torque_ref_Nm.to_numpy()) < st.sim.controller.authority.min_torque_ref_Nm
     out = small & (np.abs(err) > band_deg)

@@ -41,7 +41,8 @@ def trial(study: StudyConfig, pop, task: str, strategy: str, i: int) -> dict:
            "over": np.nan}
     if row["completed"]:
         end = np.flatnonzero(d.takeover_complete.to_numpy())[0]
-        hold = slice(end - int(round(1.5 / (t[1] - t[0]))), end + 1)
+        ctrl = study.sim.controller
+        hold = slice(end - int(round(ctrl.authority.completion_hold_s / ctrl.control_period_s)), end + 1)
         out["over"] = np.mean(t_h[hold] * np.sign(t_ref[hold]) >= np.abs(t_ref[hold]))
     return out
 

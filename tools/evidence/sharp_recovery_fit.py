@@ -56,10 +56,11 @@ def main() -> None:
         def evaluate(x) -> float:
             nonlocal n
             x = np.clip(np.asarray(x, float), lo, hi)
-            per_seed = _by_seed(run_trials(apply_hyper(base, x, HYPERS_SHARP), cfg, pool, cfg.seeds), paper, cfg.tasks)
+            spec = apply_hyper(base, x, HYPERS_SHARP)
+            per_seed = _by_seed(run_trials(spec, cfg, pool, cfg.seeds), paper, cfg.tasks)
             f = float(np.mean([objective_value(s) for s in per_seed.values()]))
             if bound:
-                f += bound_penalty(apply_hyper(base, x, HYPERS_SHARP), cfg, pool, paper)
+                f += bound_penalty(spec, cfg, pool, paper)
             n += 1
             print(n, round(f, 3), np.round(x, 3).tolist(), flush=True)
             return f

@@ -13,7 +13,7 @@ from takeover.io.files import atomic_write_json, atomic_write_text
 from takeover.metrics.trial import TORQUE_ONSET_NM
 from takeover.road.library import load_scenario
 from takeover.study.calibration import (METRICS, ONSET_LIMIT_S, ONSET_SCALE_S, CalibrationConfig, CalibrationResult,
-                                        read_baseline_csv)
+                                        read_baseline_csv, study_config)
 from takeover.study.calibration_space import HYPERS
 from takeover.study.paper import METRIC_LABELS
 from takeover.vehicle.params import VehicleParams
@@ -105,10 +105,10 @@ _LINES = (("A", "sw_angle_mean_deg", "yaw_rate_mean_deg_s", "deg/s"),
           ("B", "yaw_rate_mean_deg_s", "torque_mean_Nm", "N m"))
 
 
-def _vehicle_table(trials: list[dict], paper) -> list[str]:
-    """The paper's and the shipped population's pairs of window means against the vehicle's identities."""
+def _vehicle_table(trials: list[dict], paper, vehicle: VehicleParams) -> list[str]:
+    """The paper's and the shipped population's pairs of window means against ``vehicle``'s identities."""
     sc = load_scenario("A")
-    g = window_gains(VehicleParams(), sc.speed_m_s)  # the calibration's car (a default study's)
+    g = window_gains(vehicle, sc.speed_m_s)
     slope = {"yaw_rate_mean_deg_s": g.yaw_per_angle_1_s,  # deg/s per deg
              "torque_mean_Nm": g.torque_per_yaw_rate_Nms * math.pi / 180}  # N m per deg/s
     rows = []
@@ -239,7 +239,8 @@ def calibration_markdown(result: CalibrationResult, cfg: CalibrationConfig, pape
         lines += _seed_table("## Held-out population seeds (never fitted)", result.holdout, cfg.tasks)
     if result.spread:
         lines += _spread_table(result.spread, cfg.repeats)
-    lines += _vehicle_table(result.trials, read_baseline_csv() if paper is None else paper)
+    lines += _vehicle_table(result.trials, read_baseline_csv() if paper is None else paper,
+                            study_config(cfg).sim.vehicle)  # the car the calibration's trials drove
     failed = [f"Task {t}: {k}" for t, c in acc.items() for k, ok in c.items() if not ok]
     failed += [f"Task {t}: trial_to_trial_sd" for t, ok in spread_checks(result.spread).items() if not ok]
     lines += ["## Checks not met on the shipped population", "",
