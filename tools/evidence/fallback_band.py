@@ -10,7 +10,7 @@ Task B that is the lane change's zero crossings of ``T_ref``. Three measurements
   it with ``T_H`` opposite to a larger ``T_ref``, where the share is 0) or ``short`` (otherwise:
   same sign, below 90 %). And how long after ``T_ref`` the driver's torque changes sign at the
   counter-steer. Shipped drivers and H12's regular (quiet, under-supplied) drivers at
-  awareness 3.5 s; Task B, the shipped population seed, four trial seeds.
+  awareness 3.5 s, with the extra delay after hands-on as shipped and at its floor; Task B, the shipped population seed, four trial seeds.
 * **The automation alone.** How far its own lane change (no driver) leaves the band where
   ``|T_ref|`` is small, and for how long ``|T_ref|`` stays below the threshold around the
   counter-steer's zero crossing.
@@ -27,7 +27,7 @@ from concurrent.futures import ProcessPoolExecutor
 
 import numpy as np
 import pandas as pd
-from sharp_recovery import row, under_supplied
+from sharp_recovery import prompt, row, under_supplied
 
 import takeover.study.calibration as calibration
 from takeover.driver.population import default_spec
@@ -137,7 +137,8 @@ def main() -> None:
         print("| drivers | s after the TOR | band | sign | short |")
         print("|---|---|---|---|---|")
         lags = []
-        for name, spec in (("shipped", base), ("regular (under-supplied, awareness 3.5 s)", regular)):
+        for name, spec in (("shipped", base), ("regular (under-supplied, awareness 3.5 s)", regular),
+                           ("regular, prompt (unaware delay at its floor)", prompt(base, 3.5))):
             lines, lag_text = break_table(name, spec, cfg, pool)
             print("\n".join(lines), flush=True)
             lags.append(lag_text)

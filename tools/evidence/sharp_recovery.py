@@ -2,14 +2,16 @@
 
 The shipped drivers recover in three stages (Erlang-3, awareness CV 0.27) and their noise
 delays completion at random. Every variant here has a nearly fixed recovery instead: ten
-stages and the awareness time's SD 0.3 s whatever its mean. Five families, every other
-prior as shipped:
+stages and the awareness time's SD 0.3 s whatever its mean. Five families and a variant of one,
+every other prior as shipped:
 
 * *quiet*: the unaware-phase noise lowered (signal-dependent 0.2, remnant 0.1 +- 0.03 N m)
   and an under-scaled steering aim right after hands-on; a scan of the hands-on mean, the
   awareness time and the aim error;
 * *quiet, under-supplied*: as quiet, with the internal model's feel error at -0.3 too and a
   sluggish lane-position correction (over-correction 0.3, CV 0.17);
+* *quiet, under-supplied, prompt*: as quiet, under-supplied, with the extra delay right after
+  hands-on at the floor of its calibration range (0.01 s mean; each driver's is clipped at 0.1 s);
 * *noisy*: the shipped noise, with the sharp recovery;
 * *oscillating*: as quiet without the aim error, with an over-correction of 1.5, 3 or 6 (SD 0.2):
   the lane-position loop oscillates until awareness has recovered (Russell et al. 2016);
@@ -19,7 +21,7 @@ prior as shipped:
 Per point: each task's takeover time on the shipped population seed (mean +- SD across the
 26, the calibration's trials), the within-participant SD over ten trial seeds (the
 calibration's `trial_spread`), Task A's mean torque onset, Task B's mean T_H and wheel-angle
-SD, and the calibration's objective over its four fit seeds. Baseline only; about 7 minutes
+SD, and the calibration's objective over its four fit seeds. Baseline only; about 8 minutes
 on 2 cores.
 
 ``python tools/evidence/sharp_recovery.py``
@@ -34,6 +36,7 @@ from takeover.driver.population import default_spec
 from takeover.driver.spec import PopulationSpec
 from takeover.study.calibration import (CalibrationConfig, objective_value, read_baseline_csv, run_trials,
                                         summarise, trial_spread)
+from takeover.study.calibration_space import HYPERS, apply_hyper
 from takeover.study.sensitivity import REGULAR_RECOVERY, updated_spec
 
 HANDS_ON_MEAN_S = (2.54, 2.8)
@@ -68,6 +71,13 @@ def under_supplied(base: PopulationSpec, tau_s: float) -> PopulationSpec:
     return updated_spec(base, {**REGULAR_RECOVERY, "awareness_tau_s": {"mean": tau_s, "sd": 0.3}})
 
 
+def prompt(base: PopulationSpec, tau_s: float) -> PopulationSpec:
+    """``under_supplied`` with the unaware extra delay at its calibration floor (moved as the calibration
+    moves it: the CV kept)."""
+    h = next(h for h in HYPERS if h.field == "delay_unaware_s")
+    return apply_hyper(under_supplied(base, tau_s), [h.low], (h,))
+
+
 def row(name: str, spec: PopulationSpec, cfg: CalibrationConfig, paper, pool) -> str:
     trials = run_trials(spec, cfg, pool, cfg.seeds)
     per_seed = {s: summarise([t for t in trials if t["pop_seed"] == s], paper, cfg.tasks) for s in cfg.seeds}
@@ -99,6 +109,9 @@ def main() -> None:
                       cfg, paper, pool), flush=True)
         for tau in (3.5, 4.5):
             print(row(f"quiet, under-supplied: awareness {tau} s", under_supplied(base, tau), cfg, paper, pool),
+                  flush=True)
+        for tau in AWARENESS_MEAN_S[:3]:
+            print(row(f"quiet, under-supplied, prompt: awareness {tau} s", prompt(base, tau), cfg, paper, pool),
                   flush=True)
         for tau in (3.5, 5.0):
             print(row(f"noisy: awareness {tau} s", sharp(base, tau), cfg, paper, pool), flush=True)
