@@ -10,7 +10,8 @@ Task B that is the lane change's zero crossings of ``T_ref``. Three measurements
   it with ``T_H`` opposite to a larger ``T_ref``, where the share is 0) or ``short`` (otherwise:
   same sign, below 90 %). And how long after ``T_ref`` the driver's torque changes sign at the
   counter-steer. Shipped drivers and H12's regular (quiet, under-supplied) drivers at
-  awareness 3.5 s, with the extra delay after hands-on as shipped and at its floor; Task B, the shipped population seed, four trial seeds.
+  awareness 3.5 s, with the extra delay after hands-on as fitted and at its floor; Task B, the
+  shipped population seed, four trial seeds.
 * **The automation alone.** How far its own lane change (no driver) leaves the band where
   ``|T_ref|`` is small, and for how long ``|T_ref|`` stays below the threshold around the
   counter-steer's zero crossing.
