@@ -72,6 +72,13 @@ def test_objective_averages_fit_seeds_and_holdout_seeds_are_only_reported():
     assert {t["pop_seed"] for t in res.trials} == {TINY.seed}
 
 
+def test_fit_objective_is_the_objective_the_search_minimises():
+    res = cal.calibrate(TINY)
+    f, per_seed = cal.fit_objective(res.spec, TINY)
+    assert list(per_seed) == [TINY.seed, 1] and per_seed == res.summaries  # the same trials, the same order
+    assert f == pytest.approx(res.objective) and f == pytest.approx(min(h["objective"] for h in res.history))
+
+
 def test_fit_seeds_start_with_the_shipped_seed_without_repeats():
     cfg = cal.CalibrationConfig(seed=3, fit_seeds=(1, 3, 2))
     assert cfg.seeds == (3, 1, 2)

@@ -22,8 +22,7 @@ from concurrent.futures import ProcessPoolExecutor
 import numpy as np
 
 from takeover.driver.spec import PopulationSpec
-from takeover.study.calibration import (CalibrationConfig, _by_seed, objective_value, polish, read_baseline_csv,
-                                        run_trials, search)
+from takeover.study.calibration import CalibrationConfig, fit_objective, polish, read_baseline_csv, search
 from takeover.study.calibration_report import acceptance, load_shipped, seed_checks
 from takeover.study.calibration_space import HYPER_PARAMETERS, apply_hyper, bounds
 
@@ -31,8 +30,8 @@ RESTART_EVALS = 200
 SAMPLE_SEEDS = (1, 2)
 
 
-def describe(name: str, x, f: float, evals: int, base, cfg, paper, pool) -> str:
-    summary = _by_seed(run_trials(apply_hyper(base, x), cfg, pool, (cfg.seed,)), paper, cfg.tasks)[cfg.seed]
+def describe(name: str, f: float, x, per_seed: dict, evals: int, cfg) -> str:
+    summary = per_seed[cfg.seed]
     checks = {t: {**a, **seed_checks(summary)[t]} for t, a in acceptance(summary).items()}
     cells = [name, f"{f:.3f}", str(evals)]
     for task in cfg.tasks:
@@ -52,27 +51,26 @@ def main() -> None:
           + ", ".join(HYPER_PARAMETERS) + " |")
     print("|---|---|---|---|---|---|---|---|")
     with ProcessPoolExecutor(cfg.workers) as pool:
-        history: list[tuple[float, np.ndarray]] = []
+        history: list[tuple[float, np.ndarray, dict]] = []  # objective, point, per-seed summaries
 
         def evaluate(x) -> float:
             x = np.clip(np.asarray(x, float), lo, hi)
-            per_seed = _by_seed(run_trials(apply_hyper(base, x), cfg, pool, cfg.seeds), paper, cfg.tasks)
-            f = float(np.mean([objective_value(s) for s in per_seed.values()]))
-            history.append((f, x))
+            f, per_seed = fit_objective(apply_hyper(base, x), cfg, pool, paper)
+            history.append((f, x, per_seed))
             return f
 
-        f0 = evaluate(x0)
-        print(describe("shipped (sample seed 0)", x0, f0, shipped["evaluations"], base, cfg, paper, pool), flush=True)
+        evaluate(x0)
+        print(describe("shipped (sample seed 0)", *history[0], shipped["evaluations"], cfg), flush=True)
         history.clear()
         polish(evaluate, x0, lo, hi, RESTART_EVALS)
-        f, x = min(history, key=lambda h: h[0])
-        print(describe("restart from the shipped point", x, f, len(history), base, cfg, paper, pool), flush=True)
+        n = len(history)
+        print(describe("restart from the shipped point", *min(history, key=lambda h: h[0]), n, cfg), flush=True)
         for seed in SAMPLE_SEEDS:
             history.clear()
             x = search(evaluate, lo, hi, cfg.model_copy(update={"sample_seed": seed}))
-            f = evaluate(x)
-            print(describe(f"whole search, sample seed {seed}", x, f, len(history) - 1, base, cfg, paper, pool),
-                  flush=True)
+            n = len(history)
+            evaluate(x)  # the point search returns, inside the box
+            print(describe(f"whole search, sample seed {seed}", *history[-1], n, cfg), flush=True)
 
 
 if __name__ == "__main__":

@@ -30,12 +30,9 @@ on 2 cores.
 from concurrent.futures import ProcessPoolExecutor
 from itertools import product
 
-import numpy as np
-
 from takeover.driver.population import default_spec
 from takeover.driver.spec import PopulationSpec
-from takeover.study.calibration import (CalibrationConfig, objective_value, read_baseline_csv, run_trials,
-                                        summarise, trial_spread)
+from takeover.study.calibration import CalibrationConfig, fit_objective, read_baseline_csv, trial_spread
 from takeover.study.calibration_space import HYPERS, apply_hyper
 from takeover.study.sensitivity import REGULAR_RECOVERY, updated_spec
 
@@ -79,9 +76,7 @@ def prompt(base: PopulationSpec, tau_s: float) -> PopulationSpec:
 
 
 def row(name: str, spec: PopulationSpec, cfg: CalibrationConfig, paper, pool) -> str:
-    trials = run_trials(spec, cfg, pool, cfg.seeds)
-    per_seed = {s: summarise([t for t in trials if t["pop_seed"] == s], paper, cfg.tasks) for s in cfg.seeds}
-    f = float(np.mean([objective_value(v) for v in per_seed.values()]))
+    f, per_seed = fit_objective(spec, cfg, pool, paper)
     shipped = per_seed[cfg.seed]
     spread = trial_spread(spec, cfg, pool, paper)
     cells = [name]

@@ -24,8 +24,8 @@ from concurrent.futures import ProcessPoolExecutor
 import numpy as np
 
 from takeover.driver.spec import PopulationSpec
-from takeover.study.calibration import (CalibrationConfig, _by_seed, objective_value, polish, read_baseline_csv,
-                                        run_trials, search, trial_spread)
+from takeover.study.calibration import (CalibrationConfig, fit_objective, polish, read_baseline_csv, search,
+                                        trial_spread)
 from takeover.study.calibration_report import load_shipped
 from takeover.study.calibration_space import HYPERS, Hyper, apply_hyper, bounds
 
@@ -57,8 +57,7 @@ def main() -> None:
             nonlocal n
             x = np.clip(np.asarray(x, float), lo, hi)
             spec = apply_hyper(base, x, HYPERS_SHARP)
-            per_seed = _by_seed(run_trials(spec, cfg, pool, cfg.seeds), paper, cfg.tasks)
-            f = float(np.mean([objective_value(s) for s in per_seed.values()]))
+            f, _ = fit_objective(spec, cfg, pool, paper)
             if bound:
                 f += bound_penalty(spec, cfg, pool, paper)
             n += 1
@@ -70,8 +69,8 @@ def main() -> None:
         else:
             x = search(evaluate, lo, hi, cfg)
         spec = apply_hyper(base, x, HYPERS_SHARP)
-        per_seed = _by_seed(run_trials(spec, cfg, pool, cfg.seeds), paper, cfg.tasks)
-        print("best:", round(float(np.mean([objective_value(s) for s in per_seed.values()])), 2),
+        f, per_seed = fit_objective(spec, cfg, pool, paper)
+        print("best:", round(f, 2),
               {h.name: round(float(v), 3) for h, v in zip(HYPERS_SHARP, x)})
         for seed, s in per_seed.items():
             print(seed, {t: (round(s[t]["takeover_time_s"]["sim_mean"], 2), round(s[t]["takeover_time_s"]["sim_sd"], 2),

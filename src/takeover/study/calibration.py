@@ -38,8 +38,8 @@ from takeover.study.trials import TrialSpec, population_from_spec, run_trial, tr
 
 __all__ = [
     "CalibrationConfig", "CalibrationResult", "HYPER_PARAMETERS", "FORBIDDEN_STRATEGIES", "METRICS",
-    "apply_hyper", "read_baseline_csv", "study_config", "run_trials", "summarise", "objective_value", "polish", "search",
-    "trial_spread", "calibrate",
+    "apply_hyper", "read_baseline_csv", "study_config", "run_trials", "summarise", "objective_value", "fit_objective",
+    "polish", "search", "trial_spread", "calibrate",
 ]
 
 #: Strategies the calibration must never run.
@@ -209,6 +209,15 @@ def _by_seed(trials: list[dict], paper: pd.DataFrame, tasks) -> dict[int, dict]:
     return {s: summarise([t for t in trials if t["pop_seed"] == s], paper, tasks) for s in seeds}
 
 
+def fit_objective(spec: PopulationSpec, cfg: CalibrationConfig, pool: ProcessPoolExecutor | None = None,
+                  paper: pd.DataFrame | None = None) -> tuple[float, dict[int, dict]]:
+    """The calibration's objective for ``spec``: the mean of :func:`objective_value` over the fit seeds
+    (``cfg.seeds``), with each seed's :func:`summarise` (in ``cfg.seeds`` order)."""
+    paper = read_baseline_csv() if paper is None else paper
+    per_seed = _by_seed(run_trials(spec, cfg, pool, cfg.seeds), paper, cfg.tasks)
+    return float(np.mean([objective_value(s) for s in per_seed.values()])), per_seed
+
+
 def trial_spread(spec: PopulationSpec, cfg: CalibrationConfig, pool: ProcessPoolExecutor | None = None,
                  paper: pd.DataFrame | None = None) -> dict[str, dict]:
     """How much of the takeover-time spread is chance from trial to trial (a check, never fitted).
@@ -286,8 +295,7 @@ def calibrate(cfg: CalibrationConfig | None = None, base: PopulationSpec | None 
     try:
         def evaluate(x) -> float:
             x = np.clip(np.asarray(x, float), lo, hi)
-            per_seed = _by_seed(run_trials(apply_hyper(base, x), cfg, pool, cfg.seeds), paper, cfg.tasks)
-            f = float(np.mean([objective_value(s) for s in per_seed.values()]))
+            f, _ = fit_objective(apply_hyper(base, x), cfg, pool, paper)
             history.append({"x": [float(v) for v in x], "objective": f})
             if log:
                 log(f"eval {len(history):3d}  f={f:.3f}  x={np.round(x, 3).tolist()}")
