@@ -1,0 +1,155 @@
+"""Where a takeover time goes: the first entry into the band, the failed holds, the hold (H21).
+
+A takeover time is ``F + L + 1.5 s``: ``F`` the first time alpha enters [0.9, 1] after the TOR,
+``L`` the time lost in holds that broke before 1.5 s (each from one entry to the next), and the
+completing hold. On the default ``takeover reproduce`` (study seed 0, the shipped population):
+
+1. per arm, the three parts, how many holds broke, and each part's share of the takeover time's
+   variance across participants;
+2. for the three fitted arms, the same participants under ``REPEATS`` trial seeds: the
+   within-participant SD of ``F`` and the mean, SD and coefficient of variation of ``L``;
+3. the bound on the paper's baselines. If a driver's holds each succeed with one chance ``p``,
+   whatever happened before (a stationary hold process), the failures before the first success are
+   geometric and ``CV(L)^2 = 1/q + p var(D) / (q E(D)^2) >= 1/q > 1`` (``q = 1 - p``, ``D`` a failed
+   hold's duration): the SD of ``L`` is at least its mean. Over participants,
+   ``sqrt(E var(L|d)) <= sqrt(E var(T|d)) + sqrt(E var(F|d))`` (Minkowski), and one trial per
+   participant bounds ``E var(T|d)`` by the across-participant variance. So such drivers lose on
+   average at most ``SD_paper(T) + SD_within(F)`` in failed holds. A Monte Carlo run checks the
+   CV law;
+4. the baselines' takeover time if the band were read on the unclipped share ``T_H / T_ref`` (the
+   driver's "performance" in the baseline), so that supplying more than T_ref leaves it. After the
+   fade the completion changes nothing in the baseline, so the trace answers exactly; the straight-road
+   fallback (C2) is kept where it decides.
+
+Prints markdown tables; about 10 s on two idle cores.
+
+``python tools/evidence/hold_restarts.py``
+"""
+
+from __future__ import annotations
+
+import io
+from concurrent.futures import ProcessPoolExecutor
+
+import numpy as np
+import pandas as pd
+
+from takeover.study.calibration import read_paper
+from takeover.study.config import StudyConfig
+from takeover.study.trials import TrialSpec, run_trial, trial_seed
+
+ARMS = (("A", "baseline"), ("A", "proposed"), ("B", "baseline"), ("B", "proposed"))
+FITTED = ARMS[:3]
+REPEATS = 6
+N = 26
+BAND = (0.9, 1.0)
+HOLD_PERIODS = 75  # 1.5 s at 50 Hz (C3)
+FALLBACK_NM = 0.25  # |T_ref| below which the straight-road fallback decides (C2)
+
+
+def first_hold_end(t: np.ndarray, inside: np.ndarray, tor: float) -> float:
+    """End of the first 1.5 s hold of ``inside`` after the TOR, from the TOR [s] (NaN: none)."""
+    n = HOLD_PERIODS + 1
+    ok = inside & (t >= tor - 1e-9)
+    run = np.convolve(ok.astype(int), np.ones(n, int))[: len(ok)]
+    hit = np.flatnonzero(run >= n)
+    return float(t[hit[0]] - tor) if hit.size else np.nan
+
+
+def parts(job: tuple) -> tuple:
+    """``(task, strategy, participant, k, T, F, L, failed holds, T on the unclipped share, the median
+    share after the shipped completion)`` of one trial (NaN: never completed; the last two: baseline only)."""
+    task, strategy, i, k, study_json = job
+    row, trace = run_trial(TrialSpec(0, 0, i, task, strategy, trial_seed(k, task, i)), study_json)
+    d = pd.read_parquet(io.BytesIO(trace))
+    t = d["t_s"].to_numpy()
+    tor = t[np.argmax(d["tor_active"].to_numpy() > 0)]
+    a = d["alpha"].to_numpy()
+    raw = settled = np.nan
+    if strategy == "baseline":
+        ref = d["torque_ref_Nm"].to_numpy()
+        small = np.abs(ref) < FALLBACK_NM
+        share = np.where(small, a, d["torque_driver_meas_Nm"].to_numpy() / np.where(small, 1.0, ref))
+        raw = first_hold_end(t, (share >= BAND[0]) & (share <= BAND[1]), tor)
+        if row["completed"]:
+            settled = float(np.median(share[t > tor + row["takeover_time_s"]]))
+    if not row["completed"]:
+        return task, strategy, i, k, np.nan, np.nan, np.nan, -1, raw, settled
+    seen = (t >= tor - 1e-9) & (t <= tor + row["takeover_time_start_s"] + 1e-9)
+    band = (a[seen] >= BAND[0]) & (a[seen] <= BAND[1])
+    entries = np.flatnonzero(band[1:] & ~band[:-1]) + 1
+    if band[0]:
+        entries = np.r_[0, entries]
+    first = float(t[seen][entries[0]] - tor)
+    return (task, strategy, i, k, float(row["takeover_time_s"]), first,
+            float(row["takeover_time_start_s"]) - first, entries.size - 1, raw, settled)
+
+
+def _table(pool, repeats: int, arms) -> pd.DataFrame:
+    js = StudyConfig().model_dump_json()
+    jobs = [(t, s, i, k, js) for k in range(repeats) for t, s in arms for i in range(1, N + 1)]
+    cols = ["task", "strategy", "participant", "k", "T", "F", "L", "failed", "T_unclipped", "share_after"]
+    return pd.DataFrame(list(pool.map(parts, jobs, chunksize=8)), columns=cols)
+
+
+def geometric_cv(p: float, d_mean: float, d_sd: float, n: int = 200_000, seed: int = 1) -> tuple[float, float]:
+    """Monte Carlo and closed-form CV of a geometric number of failed holds' total duration."""
+    rng = np.random.default_rng(seed)
+    fails = rng.geometric(p, n) - 1
+    shape = (d_mean / d_sd) ** 2
+    totals = np.array([rng.gamma(shape, d_mean / shape, f).sum() for f in fails])
+    q = 1.0 - p
+    return float(totals.std() / totals.mean()), float(np.sqrt(1.0 / q + p * d_sd**2 / (q * d_mean**2)))
+
+
+def main() -> None:
+    paper = read_paper()
+    with ProcessPoolExecutor(2) as pool:
+        one = _table(pool, 1, ARMS)
+        rep = _table(pool, REPEATS, FITTED)
+    print("## 1. The takeover time's parts (default reproduce, one trial per participant)\n")
+    print("| arm | T [s] | F, first band entry [s] | L, lost in failed holds [s] | failed holds: median (max) "
+          "| share of var(T): F, L | r(T, failed holds) |")
+    print("|---|---|---|---|---|---|---|")
+    for (task, strategy), g in one.dropna(subset=["T"]).groupby(["task", "strategy"], sort=False):
+        vt = g["T"].var()
+        print(f"| {task} {strategy} | {g['T'].mean():.2f} +- {g['T'].std():.2f} | {g['F'].mean():.2f} +- {g['F'].std():.2f} "
+              f"| {g['L'].mean():.2f} +- {g['L'].std():.2f} | {g['failed'].median():g} ({g['failed'].max():d}) "
+              f"| {g['F'].var() / vt:.2f}, {g['L'].var() / vt:.2f} | {np.corrcoef(g['T'], g['failed'])[0, 1]:+.2f} |")
+    print(f"\n## 2. Within participants ({REPEATS} trial seeds), and what the paper's baselines allow\n")
+    print("| arm | SD_within(F) [s] | mean L [s] | SD_within(L) [s] | ratio SD_within(L) / mean L | paper T [s] "
+          "| paper's mean L at most: stationary; at the model's ratio [s] | paper's mean F then at least [s] |")
+    print("|---|---|---|---|---|---|---|---|")
+    for task, strategy in FITTED:
+        g = rep[(rep.task == task) & (rep.strategy == strategy)].dropna(subset=["T"])
+        by = g.groupby("participant")
+        sd_f = float(np.sqrt(by["F"].var().mean()))
+        sd_l = float(np.sqrt(by["L"].var().mean()))
+        ratio = sd_l / g["L"].mean()
+        pt = paper[(paper.task == task) & (paper.strategy == strategy)]["takeover_time_s"]
+        lost = (pt.std() + sd_f, (pt.std() + sd_f) / min(ratio, 1.0))
+        first = tuple(pt.mean() - 1.5 - x for x in lost)
+        print(f"| {task} {strategy} | {sd_f:.2f} | {g['L'].mean():.2f} | {sd_l:.2f} | {ratio:.2f} "
+              f"| {pt.mean():.2f} +- {pt.std():.2f} | {lost[0]:.2f}; {lost[1]:.2f} | {first[0]:.2f}; {first[1]:.2f} |")
+    print("\n## 3. The CV law of a stationary hold process\n")
+    print("| chance per hold p | failed hold D [s] | CV(L), Monte Carlo | CV(L), closed form |")
+    print("|---|---|---|---|")
+    for p, dm, ds in ((0.2, 0.4, 0.2), (0.5, 0.4, 0.2), (0.8, 0.6, 0.4)):
+        mc, cf = geometric_cv(p, dm, ds)
+        print(f"| {p} | {dm} +- {ds} | {mc:.3f} | {cf:.3f} |")
+    print("\n## 4. The baselines with the band read on the unclipped share T_H / T_ref\n")
+    print("| arm | T, clipped (shipped) [s] | T, unclipped [s] | completed, unclipped | paper T [s] "
+          "| median T_H / T_ref after the shipped completion: participants' median (10-90 %) |")
+    print("|---|---|---|---|---|---|")
+    for task in ("A", "B"):
+        g = one[(one.task == task) & (one.strategy == "baseline")]
+        u = g["T_unclipped"].dropna()
+        pt = paper[(paper.task == task) & (paper.strategy == "baseline")]["takeover_time_s"]
+        shown = f"{u.mean():.2f} +- {u.std():.2f}" if len(u) > 1 else "-"
+        q = g["share_after"].dropna().quantile([0.5, 0.1, 0.9]).to_numpy()
+        print(f"| {task} baseline | {g['T'].mean():.2f} +- {g['T'].std():.2f} | {shown} | {len(u)} of {len(g)} "
+              f"| {pt.mean():.2f} +- {pt.std():.2f} | {q[0]:.2f} ({q[1]:.2f}-{q[2]:.2f}) |")
+
+
+if __name__ == "__main__":
+    main()
