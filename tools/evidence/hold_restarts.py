@@ -19,9 +19,15 @@ completing hold. On the default ``takeover reproduce`` (study seed 0, the shippe
 4. the baselines' takeover time if the band were read on the unclipped share ``T_H / T_ref`` (the
    driver's "performance" in the baseline), so that supplying more than T_ref leaves it. After the
    fade the completion changes nothing in the baseline, so the trace answers exactly; the straight-road
-   fallback (C2) is kept where it decides.
+   fallback (C2) is kept where it decides;
+5. the same parts for the quiet, under-supplying drivers of ``takeover_time_variance.py`` (its item 5,
+   awareness recovery 4.5 s; the calibration's trials), with the shipped voluntary haptic correction,
+   at 2.5, 5 and 10 1/s, and at 5 1/s with the drivers' remnants and motor noise off: whether an
+   under-supply that delays the baseline's first entry leaves the proposed arm's alone, and how long
+   the proposed arm then spends with alpha_ref at alpha_3 = 0.9, where a driver who follows the
+   assistance is drawn (``T_hpt -> 0`` at ``T_H = alpha_ref T_ref``).
 
-Prints markdown tables; about 10 s on two idle cores.
+Prints markdown tables; about 15 s on two idle cores.
 
 ``python tools/evidence/hold_restarts.py``
 """
@@ -29,21 +35,30 @@ Prints markdown tables; about 10 s on two idle cores.
 from __future__ import annotations
 
 import io
+import sys
 from concurrent.futures import ProcessPoolExecutor
+from pathlib import Path
 
 import numpy as np
 import pandas as pd
 
-from takeover.study.calibration import read_paper
+from takeover.driver.population import default_spec
+from takeover.driver.spec import updated_spec
+from takeover.study.calibration import CalibrationConfig, read_paper, study_config
 from takeover.study.config import StudyConfig
-from takeover.study.trials import TrialSpec, run_trial, trial_seed
+from takeover.study.trials import TrialSpec, population_from_spec, run_trial, trial_seed
 
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from takeover_time_variance import QUIET, UNDER_SUPPLIED  # noqa: E402  (H15's item 5)
+
+QUIET_NOISE = {k: v for k, v in QUIET.items() if k != "reaction_jitter_s"}  # remnants and motor noise off
 ARMS = (("A", "baseline"), ("A", "proposed"), ("B", "baseline"), ("B", "proposed"))
 FITTED = ARMS[:3]
 REPEATS = 6
 N = 26
 BAND = (0.9, 1.0)
 HOLD_PERIODS = 75  # 1.5 s at 50 Hz (C3)
+ALPHA_3 = 0.9  # alpha_ref below full authority at high ability (eq. 3)
 FALLBACK_NM = 0.25  # |T_ref| below which the straight-road fallback decides (C2)
 
 
@@ -58,9 +73,14 @@ def first_hold_end(t: np.ndarray, inside: np.ndarray, tor: float) -> float:
 
 def parts(job: tuple) -> tuple:
     """``(task, strategy, participant, k, T, F, L, failed holds, T on the unclipped share, the median
-    share after the shipped completion)`` of one trial (NaN: never completed; the last two: baseline only)."""
-    task, strategy, i, k, study_json = job
-    row, trace = run_trial(TrialSpec(0, 0, i, task, strategy, trial_seed(k, task, i)), study_json)
+    share after the shipped completion, the time from F to the completing hold with alpha_ref at alpha_3)`` of
+    one trial (NaN: never completed; the unclipped share and its median: baseline only)."""
+    task, strategy, i, k, study_json, spec_json = job
+    pop = None
+    if spec_json is not None:
+        study = StudyConfig.model_validate_json(study_json)
+        pop = population_from_spec(spec_json, study.participants, study.population_seed)
+    row, trace = run_trial(TrialSpec(0, 0, i, task, strategy, trial_seed(k, task, i)), study_json, pop)
     d = pd.read_parquet(io.BytesIO(trace))
     t = d["t_s"].to_numpy()
     tor = t[np.argmax(d["tor_active"].to_numpy() > 0)]
@@ -74,21 +94,23 @@ def parts(job: tuple) -> tuple:
         if row["completed"]:
             settled = float(np.median(share[t > tor + row["takeover_time_s"]]))
     if not row["completed"]:
-        return task, strategy, i, k, np.nan, np.nan, np.nan, -1, raw, settled
+        return task, strategy, i, k, np.nan, np.nan, np.nan, -1, raw, settled, np.nan
     seen = (t >= tor - 1e-9) & (t <= tor + row["takeover_time_start_s"] + 1e-9)
     band = (a[seen] >= BAND[0]) & (a[seen] <= BAND[1])
     entries = np.flatnonzero(band[1:] & ~band[:-1]) + 1
     if band[0]:
         entries = np.r_[0, entries]
     first = float(t[seen][entries[0]] - tor)
+    edge = float(np.sum(d["alpha_ref"].to_numpy()[seen][entries[0]:] == ALPHA_3) * (t[1] - t[0]))
     return (task, strategy, i, k, float(row["takeover_time_s"]), first,
-            float(row["takeover_time_start_s"]) - first, entries.size - 1, raw, settled)
+            float(row["takeover_time_start_s"]) - first, entries.size - 1, raw, settled, edge)
 
 
-def _table(pool, repeats: int, arms) -> pd.DataFrame:
-    js = StudyConfig().model_dump_json()
-    jobs = [(t, s, i, k, js) for k in range(repeats) for t, s in arms for i in range(1, N + 1)]
-    cols = ["task", "strategy", "participant", "k", "T", "F", "L", "failed", "T_unclipped", "share_after"]
+def _table(pool, repeats: int, arms, study: StudyConfig | None = None, spec_json: str | None = None,
+           seed: int = 0) -> pd.DataFrame:
+    js = (study or StudyConfig()).model_dump_json()
+    jobs = [(t, s, i, seed + k, js, spec_json) for k in range(repeats) for t, s in arms for i in range(1, N + 1)]
+    cols = ["task", "strategy", "participant", "k", "T", "F", "L", "failed", "T_unclipped", "share_after", "at_edge"]
     return pd.DataFrame(list(pool.map(parts, jobs, chunksize=8)), columns=cols)
 
 
@@ -104,9 +126,21 @@ def geometric_cv(p: float, d_mean: float, d_sd: float, n: int = 200_000, seed: i
 
 def main() -> None:
     paper = read_paper()
+    base = default_spec()
+    tau, gain = base.model_dump()["awareness_tau_s"], base.model_dump()["haptic_gain_1_s"]
+    quiet = {**UNDER_SUPPLIED, "awareness_tau_s": {"mean": 4.5, "sd": 4.5 * tau["sd"] / tau["mean"]}}
+    cfg = CalibrationConfig(fit_seeds=())
     with ProcessPoolExecutor(2) as pool:
         one = _table(pool, 1, ARMS)
         rep = _table(pool, REPEATS, FITTED)
+        under = {}
+        for name, k_h, extra in ((f"shipped ({gain['mean']:.2f} 1/s)", None, {}), ("2.5 1/s", 2.5, {}), ("5 1/s", 5.0, {}),
+                                 ("10 1/s", 10.0, {}), ("5 1/s, the drivers' noise off", 5.0, QUIET_NOISE)):
+            upd = {**quiet, **extra}
+            if k_h is not None:
+                upd["haptic_gain_1_s"] = {"mean": k_h, "sd": k_h * gain["sd"] / gain["mean"]}
+            under[name] = _table(pool, 1, FITTED[:2], study_config(cfg), updated_spec(base, upd).model_dump_json(),
+                                 cfg.study_seed)
     print("## 1. The takeover time's parts (default reproduce, one trial per participant)\n")
     print("| arm | T [s] | F, first band entry [s] | L, lost in failed holds [s] | failed holds: median (max) "
           "| share of var(T): F, L | r(T, failed holds) |")
@@ -149,7 +183,17 @@ def main() -> None:
         q = g["share_after"].dropna().quantile([0.5, 0.1, 0.9]).to_numpy()
         print(f"| {task} baseline | {g['T'].mean():.2f} +- {g['T'].std():.2f} | {shown} | {len(u)} of {len(g)} "
               f"| {pt.mean():.2f} +- {pt.std():.2f} | {q[0]:.2f} ({q[1]:.2f}-{q[2]:.2f}) |")
-
+    print("\n## 5. Quiet, under-supplying drivers (awareness recovery 4.5 s), Task A\n")
+    print("| voluntary haptic correction | arm | T [s] | F [s] | L [s] | failed holds, median (max) "
+          "| from F to the hold at alpha_ref = 0.9 [s] | completed |")
+    print("|---|---|---|---|---|---|---|---|")
+    for name, d in under.items():
+        for (task, strategy), g in d.groupby(["task", "strategy"], sort=False):
+            c = g.dropna(subset=["T"])
+            edge = f"{c['at_edge'].mean():.2f}" if strategy == "proposed" else "-"
+            print(f"| {name} | {task} {strategy} | {c['T'].mean():.2f} +- {c['T'].std():.2f} "
+                  f"| {c['F'].mean():.2f} +- {c['F'].std():.2f} | {c['L'].mean():.2f} +- {c['L'].std():.2f} "
+                  f"| {c['failed'].median():g} ({c['failed'].max():d}) | {edge} | {len(c)} of {len(g)} |")
 
 if __name__ == "__main__":
     main()
