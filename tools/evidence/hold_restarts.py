@@ -7,7 +7,7 @@ completing hold. On the default ``takeover reproduce`` (study seed 0, the shippe
 1. per arm, the three parts, how many holds broke, and each part's share of the takeover time's
    variance across participants;
 2. for the three fitted arms, the same participants under ``REPEATS`` trial seeds: the
-   within-participant SD of ``F`` and the mean, SD and coefficient of variation of ``L``;
+   within-participant SD of ``F``, and the mean and within-participant SD of ``L`` with their ratio;
 3. the bound on the paper's baselines. If a driver's holds each succeed with one chance ``p``,
    whatever happened before (a stationary hold process), the failures before the first success are
    geometric and ``CV(L)^2 = 1/q + p var(D) / (q E(D)^2) >= 1/q > 1`` (``q = 1 - p``, ``D`` a failed
@@ -194,6 +194,7 @@ def main() -> None:
             print(f"| {name} | {task} {strategy} | {c['T'].mean():.2f} +- {c['T'].std():.2f} "
                   f"| {c['F'].mean():.2f} +- {c['F'].std():.2f} | {c['L'].mean():.2f} +- {c['L'].std():.2f} "
                   f"| {c['failed'].median():g} ({c['failed'].max():d}) | {edge} | {len(c)} of {len(g)} |")
+
 
 if __name__ == "__main__":
     main()
