@@ -1,31 +1,16 @@
 """What the hands can feel of the phase-2 assistance (deviation H22): a step of the driver's torque is
 answered by the haptic torque, so the wheel settles back; after the baseline's fade it keeps turning."""
 
-import dataclasses
-
 import numpy as np
 import pytest
 
 from takeover.control.types import Phase
-from takeover.driver.scripted import ScriptedDriver
+from takeover.driver.scripted import ScriptedDriver, ScriptedDriverParams
 from takeover.road.library import load_scenario
 from takeover.sim.simulator import simulate
 
 DELTA = 0.1  # N m
 AFTER_S = 0.3
-
-
-class SteppedDriver(ScriptedDriver):
-    def __init__(self, t_step_s):
-        super().__init__()
-        self.t_step_s = t_step_s
-
-    def step(self, obs):
-        action = super().step(obs)
-        if action.hands is None or obs.t_s < self.t_step_s:
-            return action
-        hands = dataclasses.replace(action.hands, torque_active_Nm=action.hands.torque_active_Nm + DELTA)
-        return dataclasses.replace(action, hands=hands)
 
 
 def _stepped(strategy):
@@ -36,7 +21,8 @@ def _stepped(strategy):
     else:
         released = np.flatnonzero((base["alpha_ref"] == 1.0) & (base["torque_automation_Nm"] == 0.0))
         t_step = base["t_s"][released[0]] + AFTER_S
-    run = simulate(sc, strategy, driver=SteppedDriver(t_step), seed=0, duration_s=12.0).columns
+    stepped = ScriptedDriver(ScriptedDriverParams(torque_step_Nm=DELTA, torque_step_at_s=t_step - sc.tor_time_s))
+    run = simulate(sc, strategy, driver=stepped, seed=0, duration_s=12.0).columns
     return base, run, t_step
 
 
@@ -70,3 +56,17 @@ def test_the_wheel_settles_back_under_the_assistance_and_keeps_turning_after_the
     base_b, run_b, t_b = _stepped("baseline")
     moved = np.degrees(_at(run_b, t_b + 0.3, "sw_angle_rad") - _at(base_b, t_b + 0.3, "sw_angle_rad"))
     assert moved > 3 * sw[0]
+
+
+def test_the_scripted_probe_adds_its_step_to_the_active_torque_from_its_time_on():
+    sc = load_scenario("A")
+    plain = simulate(sc, "baseline", driver=ScriptedDriver(), seed=0, duration_s=12.0).columns
+    at = 3.0
+    probe = ScriptedDriver(ScriptedDriverParams(torque_step_Nm=DELTA, torque_step_at_s=at))
+    stepped = simulate(sc, "baseline", driver=probe, seed=0, duration_s=12.0).columns
+    before = plain["t_s"] < sc.tor_time_s + at - 1e-9
+    for name in ("torque_hands_Nm", "sw_angle_rad", "alpha"):
+        np.testing.assert_array_equal(stepped[name][before], plain[name][before])
+    k = np.searchsorted(plain["t_s"], sc.tor_time_s + at - 1e-9)
+    # the hands' torque jumps by the step less what the arm's impedance takes back within the period
+    assert 0.5 * DELTA < stepped["torque_hands_Nm"][k + 1] - plain["torque_hands_Nm"][k + 1] <= DELTA + 1e-9

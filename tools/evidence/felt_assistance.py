@@ -15,12 +15,10 @@ The step is small, and the lags end before it moves alpha_ref, so only the torqu
 
 from __future__ import annotations
 
-import dataclasses
-
 import numpy as np
 
 from takeover.control.types import Phase
-from takeover.driver.scripted import ScriptedDriver
+from takeover.driver.scripted import ScriptedDriver, ScriptedDriverParams
 from takeover.road.library import load_scenario
 from takeover.sim.simulator import simulate
 
@@ -29,21 +27,6 @@ AFTER_S = 0.3  # the step's time after phase 2 starts (proposed) or the fade end
 LAGS_S = (0.02, 0.1, 0.2, 0.3, 0.4, 0.5)
 DURATION_S = 14.0
 COLUMNS = ("torque_hands_Nm", "torque_haptic_Nm", "torque_automation_Nm", "sw_angle_rad", "yaw_rate_rad_s")
-
-
-class SteppedDriver(ScriptedDriver):
-    """The scripted driver with ``delta`` added to its active torque from ``t_step_s`` on."""
-
-    def __init__(self, t_step_s: float, delta_Nm: float):
-        super().__init__()
-        self.t_step_s, self.delta_Nm = t_step_s, delta_Nm
-
-    def step(self, obs):
-        action = super().step(obs)
-        if action.hands is None or obs.t_s < self.t_step_s:
-            return action
-        hands = dataclasses.replace(action.hands, torque_active_Nm=action.hands.torque_active_Nm + self.delta_Nm)
-        return dataclasses.replace(action, hands=hands)
 
 
 def step_time(c: dict, strategy: str) -> float:
@@ -64,7 +47,8 @@ def main() -> None:
         base = simulate(sc, strategy, driver=ScriptedDriver(), seed=0, duration_s=DURATION_S).columns
         t = base["t_s"]
         t_step = step_time(base, strategy)
-        run = simulate(sc, strategy, driver=SteppedDriver(t_step, DELTA), seed=0, duration_s=DURATION_S).columns
+        stepped = ScriptedDriver(ScriptedDriverParams(torque_step_Nm=DELTA, torque_step_at_s=t_step - sc.tor_time_s))
+        run = simulate(sc, strategy, driver=stepped, seed=0, duration_s=DURATION_S).columns
         k0 = np.searchsorted(t, t_step - 1e-9)
         moved = np.flatnonzero(run["alpha_ref"][k0:] != base["alpha_ref"][k0:])
         assert not moved.size or t[k0 + moved[0]] > t_step + LAGS_S[-1], "alpha_ref moved inside the lags"

@@ -15,7 +15,10 @@ It reacts to the TOR on a fixed timetable and steers with a simple intention:
   ``follow_lag_s`` (like eq. 5: a human does not follow a few hertz);
 * the arms hold the wheel with that stiffness about the angle the intention
   asks for (intention over the felt centring stiffness), reached with a
-  first-order lag ``hold_lag_s``.
+  first-order lag ``hold_lag_s``;
+* optionally, ``torque_step_Nm`` is added to its active torque from
+  ``torque_step_at_s`` after the TOR on: a probe of what the controller and the
+  wheel answer to a change of the driver's torque.
 
 The real synthetic drivers live in the other modules of this package.
 """
@@ -54,6 +57,8 @@ class ScriptedDriverParams(BaseModel):
     hold_lag_s: float = Field(1.0, gt=0, description="lag of the arms' equilibrium angle behind the intended angle [s]")
     follow_gain: float = Field(0.5, ge=0, le=5, description="fraction of the felt haptic torque it adds [-]")
     follow_lag_s: float = Field(0.5, gt=0, description="time constant of its response to the haptic torque [s]")
+    torque_step_Nm: float = Field(0.0, ge=-5, le=5, description="step added to the active torque (0: none) [N m]")
+    torque_step_at_s: float = Field(0.0, ge=0, description="TOR to the torque step [s]")
 
 
 class ScriptedDriver:
@@ -92,6 +97,8 @@ class ScriptedDriver:
         self._eq += (intent / self._feel - self._eq) * min(obs.dt_s / p.hold_lag_s, 1.0)
         self._felt += (obs.torque_haptic_Nm - self._felt) * min(obs.dt_s / p.follow_lag_s, 1.0)
         active = e * intent + p.follow_gain * self._felt
+        if t >= p.torque_step_at_s:
+            active += p.torque_step_Nm
         hands = HandImpedance(stiffness_Nm_rad=round(k, 2), damping_Nms_rad=p.damping_Nms_rad,
                               inertia_kgm2=p.inertia_kgm2, angle_eq_rad=self._eq, torque_active_Nm=active)
         return DriverAction(hands=hands, hands_on=True, attention_high=attention)
