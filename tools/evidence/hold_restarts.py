@@ -22,7 +22,8 @@ completing hold. On the default ``takeover reproduce`` (study seed 0, the shippe
    fallback (C2) is kept where it decides;
 5. the same parts for the quiet, under-supplying drivers of ``takeover_time_variance.py`` (its item 5,
    awareness recovery 4.5 s; the calibration's trials), with the shipped voluntary haptic correction,
-   at 2.5, 5 and 10 1/s, and at 5 1/s with the drivers' remnants and motor noise off: whether an
+   at 2.5, 5 and 10 1/s, and at 5 1/s with the drivers' remnants and motor noise off or with the
+   controller's alpha_ref hysteresis at 0.1 (C5): whether an
    under-supply that delays the baseline's first entry leaves the proposed arm's alone, and how long
    the proposed arm then spends with alpha_ref at alpha_3 = 0.9, where a driver who follows the
    assistance is drawn (``T_hpt -> 0`` at ``T_H = alpha_ref T_ref``).
@@ -114,6 +115,13 @@ def _table(pool, repeats: int, arms, study: StudyConfig | None = None, spec_json
     return pd.DataFrame(list(pool.map(parts, jobs, chunksize=8)), columns=cols)
 
 
+def with_hysteresis(study: StudyConfig, h: float) -> StudyConfig:
+    """``study`` with the controller's alpha_ref hysteresis at ``h`` (C5)."""
+    ctrl = study.sim.controller
+    ctrl = ctrl.model_copy(update={"authority": ctrl.authority.model_copy(update={"alpha3_hysteresis": h})})
+    return study.model_copy(update={"sim": study.sim.model_copy(update={"controller": ctrl})})
+
+
 def geometric_cv(p: float, d_mean: float, d_sd: float, n: int = 200_000, seed: int = 1) -> tuple[float, float]:
     """Monte Carlo and closed-form CV of a geometric number of failed holds' total duration."""
     rng = np.random.default_rng(seed)
@@ -134,13 +142,15 @@ def main() -> None:
         one = _table(pool, 1, ARMS)
         rep = _table(pool, REPEATS, FITTED)
         under = {}
-        for name, k_h, extra in ((f"shipped ({gain['mean']:.2f} 1/s)", None, {}), ("2.5 1/s", 2.5, {}), ("5 1/s", 5.0, {}),
-                                 ("10 1/s", 10.0, {}), ("5 1/s, the drivers' noise off", 5.0, QUIET_NOISE)):
+        for name, k_h, extra, hysteresis in (
+                (f"shipped ({gain['mean']:.2f} 1/s)", None, {}, 0.0), ("2.5 1/s", 2.5, {}, 0.0), ("5 1/s", 5.0, {}, 0.0),
+                ("10 1/s", 10.0, {}, 0.0), ("5 1/s, the drivers' noise off", 5.0, QUIET_NOISE, 0.0),
+                ("5 1/s, alpha_ref hysteresis 0.1 (C5)", 5.0, {}, 0.1)):
             upd = {**quiet, **extra}
             if k_h is not None:
                 upd["haptic_gain_1_s"] = {"mean": k_h, "sd": k_h * gain["sd"] / gain["mean"]}
-            under[name] = _table(pool, 1, FITTED[:2], study_config(cfg), updated_spec(base, upd).model_dump_json(),
-                                 cfg.study_seed)
+            under[name] = _table(pool, 1, FITTED[:2], with_hysteresis(study_config(cfg), hysteresis),
+                                 updated_spec(base, upd).model_dump_json(), cfg.study_seed)
     print("## 1. The takeover time's parts (default reproduce, one trial per participant)\n")
     print("| arm | T [s] | F, first band entry [s] | L, lost in failed holds [s] | failed holds: median (max) "
           "| share of var(T): F, L | r(T, failed holds) |")
