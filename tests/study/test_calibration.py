@@ -85,12 +85,12 @@ def test_held_out_arm_is_refused_everywhere():
     with pytest.raises(ConfigError, match="held out"):
         cal.run_trials(PopulationSpec(), cfg)
     with pytest.raises(ConfigError, match="held out"):
-        cal._run_trial((PopulationSpec().model_dump_json(), StudyConfig().model_dump_json(), 1, "B", "proposed"))
+        cal._run_trial((PopulationSpec().model_dump_json(), StudyConfig().model_dump_json(), 1, "B", "proposed", None))
     with pytest.raises(ConfigError, match="held out"):
         cal.study_config(cfg)
     # Task A's proposed arm is fitted, so it runs
     study = StudyConfig(participants=2, population_seed=2019).model_dump_json()
-    assert cal._run_trial((PopulationSpec().model_dump_json(), study, 1, "A", "proposed"))["strategy"] == "proposed"
+    assert cal._run_trial((PopulationSpec().model_dump_json(), study, 1, "A", "proposed", 2019))["strategy"] == "proposed"
 
 
 @pytest.fixture
@@ -228,7 +228,7 @@ def test_shipped_trials_reproduce():
     stored = {(r["task"], r["strategy"], r["participant"]): r for r in shipped["calibration"]["trials"]}
     study_json = cal.study_config(cfg).model_dump_json()
     for task, strategy, i in (("A", "baseline", 1), ("B", "baseline", 2), ("A", "proposed", 3)):
-        got = cal._run_trial((spec.model_dump_json(), study_json, i, task, strategy))
+        got = cal._run_trial((spec.model_dump_json(), study_json, i, task, strategy, cfg.seed))
         ref = stored[(task, strategy, i)]
         for k in cal.METRICS:
             assert_agree(got[k], ref[k], f"{task}/{i} {k}")

@@ -154,10 +154,11 @@ def study_config(cfg: CalibrationConfig, seed: int | None = None) -> StudyConfig
 
 
 def _run_trial(job: tuple) -> dict:
-    spec_json, study_json, i, task, strategy = job
+    """One calibration trial; ``job`` is ``(spec_json, study_json, participant, task, strategy, pop_seed)``,
+    ``pop_seed`` the study's population seed (carried, not parsed again)."""
+    spec_json, study_json, i, task, strategy, pop_seed = job
     _refuse_held_out(task, strategy)
     row = run_spec_trial(spec_json, study_json, task, strategy, i)
-    pop_seed = StudyConfig.model_validate_json(study_json).population_seed
     return {"task": task, "strategy": strategy, "participant": i, "pop_seed": pop_seed,
             **{k: float(row[k]) for k in METRICS}, "torque_onset_s": float(row.get("torque_onset_s", math.nan))}
 
@@ -166,7 +167,7 @@ def run_trials(spec: PopulationSpec, cfg: CalibrationConfig, pool: ProcessPoolEx
                seeds: tuple[int, ...] | None = None) -> list[dict]:
     """Simulate every participant of every population seed in every arm of ``cfg.arms``."""
     js = spec.model_dump_json()
-    jobs = [(js, study_config(cfg, s).model_dump_json(), i, task, strategy)
+    jobs = [(js, study_config(cfg, s).model_dump_json(), i, task, strategy, s)
             for s in (seeds or (cfg.seed,)) for task, strategy in cfg.arms for i in range(1, cfg.n + 1)]
     if pool is None:
         return [_run_trial(j) for j in jobs]
