@@ -28,11 +28,17 @@ REFUSED_INTERFACES = {"udp_multicast": "it is no CAN bus (UDP datagrams: lost or
                                        "arbitration, open to the whole network); use socketcan or a CAN adapter"}
 
 
-def load_config(path: Path | None) -> tuple[SimConfig, RuntimeParams]:
-    """A simulation / controller config TOML with an optional ``[runtime]`` table."""
+def load_config(path: Path | None, runtime_only: str | None = None) -> tuple[SimConfig, RuntimeParams]:
+    """A simulation / controller config TOML with an optional ``[runtime]`` table.
+
+    ``runtime_only``: why the file may hold nothing but ``[runtime]`` (any other table is then refused
+    with that reason)."""
     if path is None:
         return SimConfig(), RuntimeParams()
     data = read_toml(path)
+    other = sorted(set(data) - {"runtime"})
+    if runtime_only and other:
+        raise ConfigError(f"config: {runtime_only}; {path} may hold only [runtime], not {', '.join(other)}")
     params = runtime_params(data.pop("runtime", None), str(path))
     try:
         return SimConfig.model_validate(data), params

@@ -242,14 +242,7 @@ def run_sil(task: str, strategy: str, out: Path, seed: int | None = None, durati
     from takeover.sim.simulator import make_controller
 
     faults = parse_inject(inject)
-    if study is not None and config is not None:
-        from takeover.io.config import read_toml
-
-        other = sorted(set(read_toml(config)) - {"runtime"})
-        if other:
-            raise ConfigError(f"config: with --study the simulation settings are the study's; {config} may hold only "
-                              f"[runtime], not {', '.join(other)}")
-    sim_cfg, params = load_config(config)
+    sim_cfg, params = load_config(config, "with --study the simulation settings are the study's" if study else None)
     ts = resolve_trial(task, strategy, None if study is not None else sim_cfg, duration, seed, participant, study_seed,
                        population_seed, study=study)
     ctrl = make_controller(ts.scenario, ts.strategy, ts.config)
