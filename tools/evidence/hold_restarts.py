@@ -77,11 +77,9 @@ def parts(job: tuple) -> tuple:
     share after the shipped completion, the time from F to the completing hold with alpha_ref at alpha_3)`` of
     one trial (NaN: never completed; the unclipped share and its median: baseline only)."""
     task, strategy, i, k, study_json, spec_json = job
-    pop = None
-    if spec_json is not None:
-        study = StudyConfig.model_validate_json(study_json)
-        pop = population_from_spec(spec_json, study.participants, study.population_seed)
-    row, trace = run_trial(TrialSpec(0, 0, i, task, strategy, trial_seed(k, task, i)), study_json, pop)
+    study = StudyConfig.model_validate_json(study_json)
+    pop = None if spec_json is None else population_from_spec(spec_json, study.participants, study.population_seed)
+    row, trace = run_trial(TrialSpec(0, 0, i, task, strategy, trial_seed(k, task, i)), study, pop)
     d = pd.read_parquet(io.BytesIO(trace))
     t = d["t_s"].to_numpy()
     tor = t[np.argmax(d["tor_active"].to_numpy() > 0)]

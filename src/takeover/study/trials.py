@@ -83,13 +83,15 @@ def _scenario(task: str, overrides_json: str):
     return load_scenario(task, json.loads(overrides_json))
 
 
-def run_trial(spec: TrialSpec, cfg_json: str, population=None, keep_trace: bool = True) -> tuple[dict, bytes]:
+def run_trial(spec: TrialSpec, cfg_json: str | StudyConfig, population=None,
+              keep_trace: bool = True) -> tuple[dict, bytes]:
     """Simulate one trial; return its metrics row and its trace as Parquet bytes.
 
     Parameters
     ----------
     spec : the trial.
-    cfg_json : ``StudyConfig.model_dump_json()`` (a string pickles cheaply everywhere).
+    cfg_json : ``StudyConfig.model_dump_json()`` (a string pickles cheaply everywhere), or the config
+        itself when the caller has already parsed it.
     population : object with ``make_driver(i, vehicle)``; default: the package population
         ``Population(participants, seed)``.
     keep_trace : False returns empty bytes instead of the trace (metrics only: faster).
@@ -104,7 +106,7 @@ def run_trial(spec: TrialSpec, cfg_json: str, population=None, keep_trace: bool 
     from takeover.metrics.trial import trial_metrics
     from takeover.sim.simulator import simulate
 
-    cfg = StudyConfig.model_validate_json(cfg_json)
+    cfg = cfg_json if isinstance(cfg_json, StudyConfig) else StudyConfig.model_validate_json(cfg_json)
     scenario = _scenario(spec.task, json.dumps(cfg.sim.scenario.model_dump(), sort_keys=True))
     pop = population if population is not None else default_population(
         cfg.participants, cfg.population_seed, cfg.drivers, json.dumps(cfg.population, sort_keys=True))
@@ -131,5 +133,5 @@ def run_spec_trial(spec_json: str, study_json: str, task: str, strategy: str, pa
     study = StudyConfig.model_validate_json(study_json)
     pop = population_from_spec(spec_json, study.participants, study.population_seed)
     row, _ = run_trial(TrialSpec(0, 0, participant, task, strategy, trial_seed(study.seed, task, participant)),
-                       study_json, pop, keep_trace=False)
+                       study, pop, keep_trace=False)
     return row
