@@ -7,9 +7,9 @@ import math
 import numpy as np
 
 from takeover.driver.attention import ReactionTimes, sample_diffusion_reaction_times, sample_reaction_times
-from takeover.driver.reengagement import decision_time
 from takeover.driver.core import EYES_ON, ON_PHONE, DriverCore
 from takeover.driver.params import DriverParams
+from takeover.driver.reengagement import decision_time
 from takeover.driver.steering import PreviewPoints
 from takeover.sim.interfaces import DriverAction, DriverObservation
 from takeover.vehicle.plant import HandImpedance

@@ -6,7 +6,6 @@ import hashlib
 import json
 import re
 from pathlib import Path
-
 from typing import Any
 
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
