@@ -71,7 +71,8 @@ def test_recorded_streams_give_the_same_commands(streams, strategy, task):
 ])
 def test_other_settings_give_the_same_commands(streams, settings):
     for strategy in ("proposed", "baseline"):
-        replay(streams[strategy, "A"], strategy, ControllerConfig(**settings))
+        for task in ("A", "B"):
+            replay(streams[strategy, task], strategy, ControllerConfig(**settings))
 
 
 def test_the_applied_stiffness_model_runs_the_reference():
@@ -161,9 +162,11 @@ def test_an_exception_from_a_field_propagates_the_same_way():
 
 
 def test_the_alpha_ref_hysteresis_is_exercised_by_the_recorded_stream(streams):
-    """The stream crosses alpha_3, so the latch's held branch runs in both implementations."""
-    plain = TakeoverController(ControllerConfig(), "proposed")
-    latched = TakeoverController(ControllerConfig(authority={"alpha3_hysteresis": 0.05}), "proposed")
-    held = sum(plain.step(m).torque_automation_Nm != latched.step(m).torque_automation_Nm
-               for m in streams["proposed", "A"])
+    """The streams cross alpha_3, so the latch's held branch runs in both implementations."""
+    held = 0
+    for task in ("A", "B"):
+        plain = TakeoverController(ControllerConfig(), "proposed")
+        latched = TakeoverController(ControllerConfig(authority={"alpha3_hysteresis": 0.05}), "proposed")
+        held += sum(plain.step(m).torque_automation_Nm != latched.step(m).torque_automation_Nm
+                    for m in streams["proposed", task])
     assert held >= 1

@@ -117,7 +117,7 @@ def test_simulated_ff_drive_renders_the_column_and_detects_the_hands(tmp_path, c
     assert tor_s - 1e-9 <= tor < tor_s + (t[1] - t[0])
     assert not tr["hands_on"][t < tor + 0.5].any()         # hands off until after the TOR: the observer is quiet
     on = t[np.argmax(tr["hands_on"])]
-    assert on < tor + 3            # measured: 7.86 s (TOR 6.6 s; the synthetic driver grips at 7.74 s)
+    assert on < tor + 3            # measured: 7.96 s (TOR 6.6 s; the synthetic driver grips at 7.86 s)
     assert tr["hands_on"][t > on].mean() > 0.95
     assert np.all(np.isfinite(tr["torque_driver_Nm"]))
 

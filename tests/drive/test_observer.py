@@ -48,7 +48,7 @@ def test_observer_tracks_a_simulated_participants_hand_torque(participant_hands)
     rms_true = np.sqrt(np.mean(true[m] ** 2))
     assert rms_true > 0.5
     err = np.sqrt(np.mean((est[m] - true[m]) ** 2)) / rms_true
-    assert err < 0.10, err                            # measured: 5.3 %
+    assert err < 0.10, err                            # measured: 5.7 %
     lags = np.arange(40)
     mse = [np.mean((est[m][L:] - true[m][:m.sum() - L]) ** 2) for L in lags]
     lag_s = lags[int(np.argmin(mse))] * dev.sample_s

@@ -66,12 +66,12 @@ def _old_hash(cfg):
 
 
 @pytest.mark.parametrize("cfg, digest", [
-    (StudyConfig(), "7b6ba8c4c20e069a"),
-    (StudyConfig(participants=3, tasks=("B", "straight"), seed=4), "9a3fbc8a8fc88705"),
+    (StudyConfig(), "e443f8deee8c6a5a"),
+    (StudyConfig(participants=3, tasks=("B", "straight"), seed=4), "36aceeca80042d12"),
 ])
 def test_existing_study_directories_keep_resuming(cfg, digest):
     """The hashes of studies made before the diffusion, the [population] table and the alpha_ref hysteresis.
-    Change them only with a change that changes these studies' results."""
+    Change them only with a change that changes these studies' results (the last: H23's refit)."""
     assert config_hash(cfg)[:16] == digest
     assert config_hash(cfg.model_copy(update={"population": {"reengagement": "jitter"}}))[:16] == digest
     changed = StudyConfig.model_validate({**cfg.model_dump(), "sim": {"controller": {"authority": {

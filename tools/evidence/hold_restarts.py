@@ -21,14 +21,16 @@ completing hold. On the default ``takeover reproduce`` (study seed 0, the shippe
    fade the completion changes nothing in the baseline, so the trace answers exactly; the straight-road
    fallback (C2) is kept where it decides;
 5. the same parts for the quiet, under-supplying drivers of ``takeover_time_variance.py`` (its item 5,
-   awareness recovery 4.5 s; the calibration's trials), with the shipped voluntary haptic correction,
-   at 2.5, 5 and 10 1/s, and at 5 1/s with the drivers' remnants and motor noise off or with the
-   controller's alpha_ref hysteresis at 0.1 (C5): whether an
-   under-supply that delays the baseline's first entry leaves the proposed arm's alone, and how long
-   the proposed arm then spends with alpha_ref at alpha_3 = 0.9, where a driver who follows the
-   assistance is drawn (``T_hpt -> 0`` at ``T_H = alpha_ref T_ref``).
+   awareness recovery 4.5 s; the calibration's trials), with the voluntary haptic correction on the
+   haptic motor's torque (the form before H23) at the shipped gain, at 2.5, 5 and 10 1/s, and at 5 1/s
+   with the drivers' remnants and motor noise off or with the controller's alpha_ref hysteresis at 0.1
+   (C5); then on the felt effort (H23, shipped) at the shipped gain and at 5 1/s, and both forms with an
+   exact internal model of the feel (feel error 0 instead of -0.3): whether an under-supply that delays
+   the baseline's first entry leaves the proposed arm's alone, and how long the proposed arm then spends
+   with alpha_ref at alpha_3 = 0.9, where a driver who follows the motor's torque is drawn
+   (``T_hpt -> 0`` at ``T_H = alpha_ref T_ref``).
 
-Prints markdown tables; about 15 s on two idle cores.
+Prints markdown tables; about 20 s on two idle cores.
 
 ``python tools/evidence/hold_restarts.py``
 """
@@ -140,10 +142,15 @@ def main() -> None:
         one = _table(pool, 1, ARMS)
         rep = _table(pool, REPEATS, FITTED)
         under = {}
+        motor, exact = {"haptic_felt": "motor"}, {"feel_error": {"mean": 0.0, "sd": 0.05}}
         for name, k_h, extra, hysteresis in (
-                (f"shipped ({gain['mean']:.2f} 1/s)", None, {}, 0.0), ("2.5 1/s", 2.5, {}, 0.0), ("5 1/s", 5.0, {}, 0.0),
-                ("10 1/s", 10.0, {}, 0.0), ("5 1/s, the drivers' noise off", 5.0, QUIET_NOISE, 0.0),
-                ("5 1/s, alpha_ref hysteresis 0.1 (C5)", 5.0, {}, 0.1)):
+                (f"on T_hpt, shipped gain ({gain['mean']:.2f} 1/s)", None, motor, 0.0), ("on T_hpt, 2.5 1/s", 2.5, motor, 0.0),
+                ("on T_hpt, 5 1/s", 5.0, motor, 0.0), ("on T_hpt, 10 1/s", 10.0, motor, 0.0),
+                ("on T_hpt, 5 1/s, the drivers' noise off", 5.0, {**motor, **QUIET_NOISE}, 0.0),
+                ("on T_hpt, 5 1/s, alpha_ref hysteresis 0.1 (C5)", 5.0, motor, 0.1),
+                ("on the felt effort (H23), shipped gain", None, {}, 0.0), ("on the felt effort, 5 1/s", 5.0, {}, 0.0),
+                ("on the felt effort, exact feel (error 0)", None, exact, 0.0),
+                ("on T_hpt, exact feel (error 0)", None, {**motor, **exact}, 0.0)):
             upd = {**quiet, **extra}
             if k_h is not None:
                 upd["haptic_gain_1_s"] = {"mean": k_h, "sd": k_h * gain["sd"] / gain["mean"]}

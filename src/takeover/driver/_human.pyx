@@ -73,7 +73,7 @@ cdef class HumanKernel(DriverKernel):
         t_tor = -INFINITY if self.settled else o.tor_time_s
         if core.looking(o.t_s, t_tor):
             self.angles(o, &near, &far)
-        what = core.step(o.t_s, t_tor, o.dt_s, near, far, o.sw_angle_rad, o.torque_haptic_Nm, xi)
+        what = core.step(o.t_s, t_tor, o.dt_s, near, far, o.sw_angle_rad, o.torque_haptic_Nm, o.torque_driver_Nm, xi)
         a.stiffness = a.damping = a.inertia = a.angle_eq = a.torque_active = 0.0
         if what == ON_PHONE:
             a.hands_on = a.attention_high = False

@@ -79,8 +79,8 @@ cdef class DriverCore:
     cdef public StretchReflex reflex
     cdef public HapticCorrection haptic
     cdef public double aware, remnant, noise
-    cdef public bint grabbed
+    cdef public bint grabbed, felt_effort
     cdef public double hand_stiffness, hand_damping, hand_inertia, angle_eq, torque_active
     cpdef bint looking(self, double t_s, double tor_time_s)
     cpdef int step(self, double t_s, double tor_time_s, double dt_s, double near, double far,
-                   double sw_angle_rad, double torque_haptic_Nm, double xi)
+                   double sw_angle_rad, double torque_haptic_Nm, double torque_driver_Nm, double xi)

@@ -131,11 +131,12 @@ class StretchReflex:
 
 
 class HapticCorrection:
-    """``dF/dt = k_h e(t) T_hpt(t - delay)``, ``|F| <= HAPTIC_CORRECTION_MAX_NM``: the torque [N m]
-    the driver adds by feel; ``e`` is the grip (0 to 1).
+    """``dF/dt = k_h e(t) h(t - delay)``, ``|F| <= HAPTIC_CORRECTION_MAX_NM``: the torque [N m]
+    the driver adds by feel; ``e`` is the grip (0 to 1), ``h`` the help felt on the wheel
+    (:class:`DriverCore` chooses it: the inferred help or the haptic motor's torque, H23).
 
     "Direct" haptic control (Zhao, Chevrel, Claveau & Mars 2020): the driver adds torque in the
-    direction the wheel is pushed until the push vanishes, integrating what it felt one haptic
+    direction the wheel is helped until the help vanishes, integrating what it felt one haptic
     reaction time ago."""
 
     def __init__(self, gain_1_s, delay_s, dt_s):
@@ -377,7 +378,8 @@ class DriverCore:
     After :meth:`step` returns ``HANDS_ON`` the hands' impedance and active torque are in
     ``hand_stiffness``, ``hand_damping``, ``hand_inertia``, ``angle_eq`` and ``torque_active``:
     ``T_act = e (K_feel_hat theta_aim) (1 + motor noise) + remnant + F + e T_reflex``, held about
-    ``theta_aim`` with stiffness ``K(t)``. ``aware`` is the situation awareness since the eyes came back.
+    ``theta_aim`` with stiffness ``K(t)``; ``F`` integrates ``K_feel_hat theta - T_H`` (``haptic_felt =
+    "effort"``) or ``T_hpt`` (``"motor"``). ``aware`` is the situation awareness since the eyes came back.
     """
 
     def __init__(self, params, eyes_on_road_s, hands_on_s, feel_Nm_rad, dt_s, speed_m_s):
@@ -401,6 +403,7 @@ class DriverCore:
                                           max_delay_s=p.delay_s + p.delay_unaware_s)
         self.reflex = StretchReflex(p.reflex_gain, p.reflex_delay_s, dt_s)
         self.haptic = HapticCorrection(p.haptic_gain_1_s, p.haptic_delay_s, dt_s)
+        self.felt_effort = p.haptic_felt == "effort"
         self.aware = 0.0
         self.remnant = self.noise = 0.0
         self.grabbed = False
@@ -410,10 +413,11 @@ class DriverCore:
         """The eyes are on the road at ``t_s`` (the preview points are seen)."""
         return t_s >= tor_time_s + self.eyes_s
 
-    def step(self, t_s, tor_time_s, dt_s, near, far, sw_angle_rad, torque_haptic_Nm, xi):
+    def step(self, t_s, tor_time_s, dt_s, near, far, sw_angle_rad, torque_haptic_Nm, torque_driver_Nm, xi):
         """One period: ``near``, ``far`` the preview points' visual angles [rad] (read only when
-        :meth:`looking`), ``xi`` this period's standard normal draw (drawn every period, so the
-        noise at time t is common to all strategies). Returns ``ON_PHONE``, ``EYES_ON`` or ``HANDS_ON``."""
+        :meth:`looking`), ``torque_driver_Nm`` the hands' own torque last period, ``xi`` this
+        period's standard normal draw (drawn every period, so the noise at time t is common to all
+        strategies). Returns ``ON_PHONE``, ``EYES_ON`` or ``HANDS_ON``."""
         th: cython.double
         u: cython.double
         theta_aim: cython.double
@@ -423,6 +427,8 @@ class DriverCore:
         sd: cython.double
         follow: cython.double
         reflex: cython.double
+        feel_hat: cython.double
+        felt: cython.double
         if t_s < tor_time_s + self.eyes_s:
             return _ON_PHONE  # on the phone: hands off, gaze down
         self.aware = awareness(t_s - (tor_time_s + self.eyes_s), self.awareness_tau, self.awareness_stages)
@@ -454,9 +460,16 @@ class DriverCore:
         self.remnant = phi * self.remnant + sqrt(1.0 - phi * phi) * sd * xi
         # the same motor noise, unit SD, scaling the intended torque (signal-dependent noise)
         self.noise = phi * self.noise + sqrt(1.0 - phi * phi) * xi
-        follow = self.haptic.step(torque_haptic_Nm, engage, dt_s)
+        feel_hat = self.feel * (1.0 + self.feel_error * u)
+        if self.felt_effort:
+            # the help the hands can infer: the torque the internal model expects for the wheel's
+            # angle, less their own (H22: the phase-2 motor's torque itself is hardly felt)
+            felt = feel_hat * sw_angle_rad - torque_driver_Nm
+        else:
+            felt = torque_haptic_Nm
+        follow = self.haptic.step(felt, engage, dt_s)
         reflex = self.reflex.step(sw_angle_rad - theta_aim, k)
-        self.torque_active = (engage * (self.feel * (1.0 + self.feel_error * u)) * theta_aim
+        self.torque_active = (engage * feel_hat * theta_aim
                               * (1.0 + self.signal_noise * self.noise) + self.remnant + follow + engage * reflex)
         self.hand_stiffness = quantized_stiffness(k)
         self.hand_damping = arm_damping(self.hand_stiffness, self.damping_ratio, self.inertia_kgm2)

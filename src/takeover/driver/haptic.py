@@ -7,11 +7,14 @@ answers the felt torque through two loops of its own, on top of the arm's intrin
 * a **stretch reflex**: a delayed stiffness against the wheel's departure from the angle the arm
   holds, of low gain (Hoult & Cole 2008: a high reflex gain destabilises the driver-steering loop,
   the reflex rejects torque disturbances; loop delay 25-50 ms);
-* a **voluntary correction of the felt haptic torque** ("direct" haptic control, Zhao, Chevrel,
-  Claveau & Mars 2020): the driver adds torque in the direction the wheel is pushed until the push
+* a **voluntary correction of the help felt on the wheel** ("direct" haptic control, Zhao, Chevrel,
+  Claveau & Mars 2020): the driver adds torque in the direction the wheel is helped until the help
   vanishes, integrating what it felt one haptic reaction time ago. Informed that the wheel would
   guide them (as the paper's participants were), drivers go with the guidance; the integral makes a
-  driver who feels a steady assistance take over its share.
+  driver who feels a steady assistance take over its share. What is felt (``haptic_felt``, H23):
+  by default the torque the internal model expects for the wheel's angle less the hands' own, the
+  help that proprioception and an efference copy reveal, whichever motor gives it; or the haptic
+  motor's torque itself, as the rounds before H23 had it.
 
 Both are written once, in :mod:`takeover.driver.core`.
 """

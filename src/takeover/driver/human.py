@@ -43,7 +43,7 @@ class HumanDriver:
 
     The period's law is :class:`~takeover.driver.core.DriverCore`, shared with the compiled loop:
     the active torque ``T_act = e (K_feel_hat theta_aim) (1 + motor noise) + remnant + F + e T_reflex``
-    (``F``: the voluntary correction of the felt haptic torque; ``T_reflex``: the stretch reflex);
+    (``F``: the voluntary correction of the help felt on the wheel, H23; ``T_reflex``: the stretch reflex);
     the arms hold the wheel about ``theta_aim`` with stiffness ``K(t)``, so the
     torque sensor reads ``T_act + K (theta_aim - theta) - B theta_dot - J theta_ddot``.
     """
@@ -111,7 +111,8 @@ class HumanDriver:
         near = far = 0.0
         if core.looking(obs.t_s, t_tor):
             near, far = self._preview.angles(obs.x_global_m, obs.y_global_m, obs.psi_rad, 0.0, obs.path_station_m)
-        what = core.step(obs.t_s, t_tor, obs.dt_s, near, far, obs.sw_angle_rad, obs.torque_haptic_Nm, xi)
+        what = core.step(obs.t_s, t_tor, obs.dt_s, near, far, obs.sw_angle_rad, obs.torque_haptic_Nm,
+                         obs.torque_driver_Nm, xi)
         if what == ON_PHONE:
             return DriverAction()  # hands off, gaze down
         if what == EYES_ON:

@@ -6,12 +6,14 @@ from typing import Literal
 
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 
-__all__ = ["DriverParams", "Reengagement", "VisualLaw"]
+__all__ = ["DriverParams", "HapticFelt", "Reengagement", "VisualLaw"]
 
 #: The visual steering laws (``docs/driver-model.md`` section 4).
 VisualLaw = Literal["two_point", "cybernetic"]
 #: How a run's hands-on time varies about the participant's own (``docs/driver-model.md`` section 1).
 Reengagement = Literal["jitter", "diffusion"]
+#: What the voluntary haptic correction acts on (``docs/driver-model.md`` section 5, H23).
+HapticFelt = Literal["motor", "effort"]
 
 
 class DriverParams(BaseModel):
@@ -64,8 +66,9 @@ class DriverParams(BaseModel):
     # the arm's answer to the torque it feels (the haptic channel)
     reflex_gain: float = Field(0.2, ge=0, le=1, description="stretch-reflex stiffness as a share of the intrinsic arm stiffness K [-]")
     reflex_delay_s: float = Field(0.04, ge=0, le=0.2, description="stretch-reflex loop delay [s]")
-    haptic_gain_1_s: float = Field(3.0, ge=0, le=30, description="gain of the voluntary correction of the felt haptic torque: its rate per N m felt [1/s]")
+    haptic_gain_1_s: float = Field(3.0, ge=0, le=30, description="gain of the voluntary correction of the help felt on the wheel: its rate per N m felt [1/s]")
     haptic_delay_s: float = Field(0.12, ge=0, le=1, description="haptic reaction time of that correction [s]")
+    haptic_felt: HapticFelt = Field("effort", description="what that correction integrates: the torque the internal model expects for the wheel's angle minus the hands' own ('effort': what proprioception and an efference copy give, H23), or the haptic motor's torque T_hpt itself ('motor': as if the hands felt the motor apart from the rest)")
 
     @model_validator(mode="after")
     def _order(self) -> "DriverParams":

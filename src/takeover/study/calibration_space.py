@@ -95,27 +95,27 @@ def hypers_for(visual_law: str) -> tuple[Hyper, ...]:
     return CYBERNETIC_HYPERS if visual_law == "cybernetic" else HYPERS
 
 
-#: The previous round's fitted points by hyper-parameter name (deviation H18: the motors' latency, the TOR at 66 m,
-#: the torque sensor's 3 % read as white noise): the search also polishes from them, so that a change elsewhere
-#: (here the torque sensor's error model, D11, H19) is fitted from where the last fit ended as well as from the
-#: sample. Constants, so `takeover calibrate` stays deterministic.
+#: The previous round's fitted points by hyper-parameter name (deviation H19: the torque sensor's error as a
+#: gain, the voluntary haptic correction on the motor's torque): the search also polishes from them, so that a
+#: change elsewhere (here the correction on the felt effort, H23) is fitted from where the last fit ended as well
+#: as from the sample. Constants, so `takeover calibrate` stays deterministic.
 PREVIOUS_FITS: dict[str, dict[str, float]] = {
     "two_point": {
-        "adaptation_tau_mean_s": 1.5169893328378439, "delay_unaware_mean_s": 0.11638109796832148,
-        "far_time_s": 1.3150236156162731, "feel_error_mean": -0.19715322544644892, "gain_far": 9.650980464380229,
-        "hands_on_mean_s": 1.4356713668046415, "hands_on_sd_s": 0.7331200271364143,
-        "haptic_gain_mean_1_s": 1.722018790772069, "overcorrection_cv": 0.41629565507972877,
-        "overcorrection_mean": 5.473534110338489, "remnant_unaware_mean_Nm": 0.5966174943408566,
-        "signal_noise_cv_mean": 0.017843303986980853, "steer_scale_error_mean": -0.41131902098326334,
-        "steer_scale_error_sd": 0.252714361673314},
+        "adaptation_tau_mean_s": 1.5922984556758242, "delay_unaware_mean_s": 0.13618913368260718,
+        "far_time_s": 1.3440300842751647, "feel_error_mean": -0.14864375022778997, "gain_far": 9.745040211680084,
+        "hands_on_mean_s": 1.5488601423148447, "hands_on_sd_s": 0.41222990322970876,
+        "haptic_gain_mean_1_s": 1.4338546020680036, "overcorrection_cv": 0.43852916455494784,
+        "overcorrection_mean": 5.6154151327162936, "remnant_unaware_mean_Nm": 0.5975290697544628,
+        "signal_noise_cv_mean": 0.02148151462838028, "steer_scale_error_mean": -0.3708944583010476,
+        "steer_scale_error_sd": 0.264841730477979},
     "cybernetic": {
-        "adaptation_tau_mean_s": 1.0333769535002837, "cyber_far_gain": 6.1930522625091164,
-        "delay_unaware_mean_s": 0.49230607941504534, "far_time_s": 1.947720011616683,
-        "feel_error_mean": 0.5789051291340386, "hands_on_mean_s": 1.7882008412419577,
-        "hands_on_sd_s": 1.170085562364089, "haptic_gain_mean_1_s": 0.6390438948083381,
-        "overcorrection_cv": 0.32616350688947693, "overcorrection_mean": 2.566505793296832,
-        "remnant_unaware_mean_Nm": 0.36559538858005636, "signal_noise_cv_mean": 0.052870188905790455,
-        "steer_scale_error_mean": -0.40161185311135406, "steer_scale_error_sd": 0.11531488812999188},
+        "adaptation_tau_mean_s": 1.0321423468019315, "cyber_far_gain": 6.224640272713198,
+        "delay_unaware_mean_s": 0.4926313326176163, "far_time_s": 1.9499300985891554,
+        "feel_error_mean": 0.5903443302450263, "hands_on_mean_s": 1.805955943282774,
+        "hands_on_sd_s": 1.1713501668705635, "haptic_gain_mean_1_s": 0.6042829211062536,
+        "overcorrection_cv": 0.32965111621892296, "overcorrection_mean": 2.816400108165637,
+        "remnant_unaware_mean_Nm": 0.36908299790950244, "signal_noise_cv_mean": 0.05344088861424526,
+        "steer_scale_error_mean": -0.3952707452396339, "steer_scale_error_sd": 0.11721722049150793},
 }
 
 

@@ -14,6 +14,8 @@ is re-run for a set of :class:`Case`:
   law (:data:`VISUAL_LAW_CASE`), every other prior as shipped.
 * **the hands-on time's variation**: a one-boundary diffusion in place of the jitter
   (:data:`DIFFUSION_CASE`), every participant's mean hands-on time as shipped.
+* **what the voluntary haptic correction feels**: the haptic motor's torque itself, the form of the
+  rounds before H23 (:data:`MOTOR_FELT_CASE`), every fitted value as shipped.
 
 Each case gives, per task and metric, the paired difference proposed - baseline (mean, SD,
 paired t-test). Nothing here is fitted.
@@ -115,7 +117,8 @@ _TINY = {"mean": 1e-12, "sd": 0.0}
 #: the post-handover errors of the internal model.
 MECHANISMS: tuple[Mechanism, ...] = (
     Mechanism("haptic correction", {"haptic_gain_1_s": _ZERO},
-              "the voluntary correction of the felt haptic torque (the arm still yields to it physically)"),
+              "the voluntary correction of the help felt on the wheel (the arm still yields to the haptic torque "
+              "physically)"),
     Mechanism("stretch reflex", {"reflex_gain": _ZERO}, "the delayed reflex stiffness"),
     Mechanism("signal-dependent noise", {"signal_noise_cv": _ZERO}, "the motor noise proportional to the intended torque"),
     Mechanism("remnant", {"remnant_Nm": _TINY, "remnant_unaware_Nm": _TINY},
@@ -138,12 +141,17 @@ VISUAL_LAW_CASE = Case("visual law", "cybernetic (Saleh et al. 2011), calibrated
 DIFFUSION_CASE = Case("hands-on time's variation", "one-boundary diffusion, s = 0.18, not refitted", "driver model",
                       spec_update={"reengagement": "diffusion", "nondecision_s": 0.4, "decision_noise_1_sqrt_s": 0.18})
 
+#: The voluntary haptic correction on the haptic motor's torque T_hpt instead of the felt effort (deviations H22,
+#: H23): the form the drivers were fitted with up to H19, here on the shipped fit, not refitted.
+MOTOR_FELT_CASE = Case("what the haptic correction feels", "the motor's torque T_hpt, not refitted", "driver model",
+                       spec_update={"haptic_felt": "motor"})
+
 
 def default_cases(seeds: tuple[int, ...] = (1, 2, 3, 4, 5, 6, 7)) -> list[Case]:
     """The nominal case, other population seeds, each driver prior at both ends, each controller deviation
     switched, the simulated motors' latency at both ends, the torque sensor's gain error at both ends of its
     bound and its error read as white noise, each mechanism of the driver model switched off, the
-    other visual law, the hands-on time as a diffusion."""
+    other visual law, the hands-on time as a diffusion, the haptic correction on the motor's torque."""
     cases = [Case("nominal", "calibrated", "nominal")]
     cases += [Case("population seed", str(s), "population seed", population_seed=s) for s in seeds]
     for p in DRIVER_PRIORS:
@@ -168,7 +176,7 @@ def default_cases(seeds: tuple[int, ...] = (1, 2, 3, 4, 5, 6, 7)) -> list[Case]:
         Case("torque sensor's white noise (D11)", "3 % of |T_H|", "vehicle", sensor_update={"torque_noise_frac": 0.03}),
     ]
     cases += [Case(m.name, "off", "mechanism", spec_update=m.spec_update) for m in MECHANISMS]
-    cases += [VISUAL_LAW_CASE, DIFFUSION_CASE]
+    cases += [VISUAL_LAW_CASE, DIFFUSION_CASE, MOTOR_FELT_CASE]
     return cases
 
 
