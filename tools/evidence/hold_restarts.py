@@ -30,7 +30,7 @@ completing hold. On the default ``takeover reproduce`` (study seed 0, the shippe
    with alpha_ref at alpha_3 = 0.9, where a driver who follows the motor's torque is drawn
    (``T_hpt -> 0`` at ``T_H = alpha_ref T_ref``).
 
-Prints markdown tables; about 20 s on two idle cores.
+Prints markdown tables; about 16 s on two idle cores.
 
 ``python tools/evidence/hold_restarts.py``
 """
