@@ -144,8 +144,9 @@ def main() -> None:
         under = {}
         motor, exact = {"haptic_felt": "motor"}, {"feel_error": {"mean": 0.0, "sd": 0.05}}
         for name, k_h, extra, hysteresis in (
-                (f"on T_hpt, shipped gain ({gain['mean']:.2f} 1/s)", None, motor, 0.0), ("on T_hpt, 2.5 1/s", 2.5, motor, 0.0),
-                ("on T_hpt, 5 1/s", 5.0, motor, 0.0), ("on T_hpt, 10 1/s", 10.0, motor, 0.0),
+                (f"on T_hpt, shipped gain ({gain['mean']:.2f} 1/s)", None, motor, 0.0),
+                ("on T_hpt, 2.5 1/s", 2.5, motor, 0.0), ("on T_hpt, 5 1/s", 5.0, motor, 0.0),
+                ("on T_hpt, 10 1/s", 10.0, motor, 0.0),
                 ("on T_hpt, 5 1/s, the drivers' noise off", 5.0, {**motor, **QUIET_NOISE}, 0.0),
                 ("on T_hpt, 5 1/s, alpha_ref hysteresis 0.1 (C5)", 5.0, motor, 0.1),
                 ("on the felt effort (H23), shipped gain", None, {}, 0.0), ("on the felt effort, 5 1/s", 5.0, {}, 0.0),
